@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(trajfuse VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TRAJFUSE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TRAJFUSE_WERROR "Treat warnings as errors" ON)
+option(TRAJFUSE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TRAJFUSE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(TRAJFUSE_WITH_SUMO "Build the SUMO harness (sim/), needs libsumo" ON)
+
+# One place for the warning set, applied to every trajfuse target.
+add_library(trajfuse_warnings INTERFACE)
+target_compile_options(trajfuse_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wconversion
+  -Wno-sign-conversion
+  # GCC 12 reports false -Wrestrict hits inside std::string concatenation (GCC bug 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(TRAJFUSE_WERROR)
+  target_compile_options(trajfuse_warnings INTERFACE -Werror)
+endif()
+if(TRAJFUSE_SANITIZE)
+  target_compile_options(trajfuse_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(trajfuse_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Provenance compiled into the binary: version, commit, build type.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE TRAJFUSE_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT TRAJFUSE_GIT_COMMIT)
+  set(TRAJFUSE_GIT_COMMIT "unknown")
+endif()
+configure_file(predictor/version.hpp.in ${CMAKE_BINARY_DIR}/generated/predictor/version.hpp @ONLY)
+
+add_subdirectory(predictor)
+add_subdirectory(eval)
+if(TRAJFUSE_WITH_SUMO)
+  set(SUMO_DIR /usr/share/sumo/cmake CACHE PATH "Where SUMOConfig.cmake lives (Debian package sumo)")
+  find_package(SUMO CONFIG REQUIRED)
+  add_subdirectory(sim)
+endif()
+add_subdirectory(apps)
+
+if(TRAJFUSE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TRAJFUSE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

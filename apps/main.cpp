@@ -1,0 +1,44 @@
+// The trajfuse command line: parses, dispatches to one subcommand, and turns
+// errors into one line on stderr and the documented exit code
+// (0 ok, 1 a gate failed, 2 bad input or usage, 3 a runtime failure).
+#include <exception>
+#include <iostream>
+
+#include "apps/command.hpp"
+#include "predictor/errors.hpp"
+#include "predictor/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace trajfuse;
+  CLI::App app{"trajfuse: EKF multi-mode candidates fused with any trajectory predictor"};
+  app.set_version_flag("--version", std::string("trajfuse ") + kVersion + " (" + kGitCommit + ")");
+  app.require_subcommand(1);
+
+  cli::CommandSet commands;
+  cli::add_candidates_command(app, commands);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : static_cast<int>(ExitCode::kBadInput);
+  }
+
+  for (auto& [sub, action] : commands.entries) {
+    if (!sub->parsed()) continue;
+    const std::string name = "trajfuse " + sub->get_name();
+    try {
+      return action();
+    } catch (const InputError& e) {
+      std::cerr << name << ": error: " << e.what() << '\n';
+      return static_cast<int>(ExitCode::kBadInput);
+    } catch (const RuntimeFailure& e) {
+      std::cerr << name << ": runtime failure: " << e.what() << '\n';
+      return static_cast<int>(ExitCode::kRuntime);
+    } catch (const std::exception& e) {
+      std::cerr << name << ": internal error: " << e.what() << '\n';
+      return static_cast<int>(ExitCode::kRuntime);
+    }
+  }
+  return static_cast<int>(ExitCode::kBadInput);
+}

@@ -1,0 +1,12 @@
+# The evaluation library: windows, metrics, regimes, warnings, reports, importers.
+file(GLOB TRAJFUSE_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(TRAJFUSE_EVAL_SOURCES)
+  add_library(trajfuse_eval ${TRAJFUSE_EVAL_SOURCES})
+else()
+  add_library(trajfuse_eval INTERFACE)
+endif()
+if(TRAJFUSE_EVAL_SOURCES)
+  target_link_libraries(trajfuse_eval PUBLIC trajfuse_predictor PRIVATE trajfuse_warnings)
+else()
+  target_link_libraries(trajfuse_eval INTERFACE trajfuse_predictor)
+endif()

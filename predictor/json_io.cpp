@@ -1,0 +1,169 @@
+#include "predictor/json_io.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "predictor/errors.hpp"
+
+namespace trajfuse {
+
+std::string format_double(double value) {
+  if (!std::isfinite(value)) throw InputError("cannot write a non-finite number to JSON");
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", value);
+  return buf;
+}
+
+namespace {
+
+template <class Json>
+void dump_into(const Json& v, std::string& out) {
+  switch (v.type()) {
+    case nlohmann::json::value_t::object: {
+      out.push_back('{');
+      bool first = true;
+      for (auto it = v.begin(); it != v.end(); ++it) {
+        if (!first) out.push_back(',');
+        first = false;
+        out += Json(it.key()).dump();
+        out.push_back(':');
+        dump_into(it.value(), out);
+      }
+      out.push_back('}');
+      break;
+    }
+    case nlohmann::json::value_t::array: {
+      out.push_back('[');
+      bool first = true;
+      for (const auto& e : v) {
+        if (!first) out.push_back(',');
+        first = false;
+        dump_into(e, out);
+      }
+      out.push_back(']');
+      break;
+    }
+    case nlohmann::json::value_t::number_float:
+      out += format_double(v.template get<double>());
+      break;
+    default:
+      out += v.dump();
+  }
+}
+
+}  // namespace
+
+std::string dump_json(const nlohmann::json& value) {
+  std::string out;
+  dump_into(value, out);
+  return out;
+}
+
+std::string dump_json(const nlohmann::ordered_json& value) {
+  std::string out;
+  dump_into(value, out);
+  return out;
+}
+
+JsonlReader::JsonlReader(const std::string& path) : path_(path) {
+  if (path == "-") {
+    in_ = &std::cin;
+    path_ = "<stdin>";
+  } else {
+    file_ = std::make_unique<std::ifstream>(path);
+    if (!*file_) throw InputError(path + ": cannot open for reading");
+    in_ = file_.get();
+  }
+}
+
+std::string JsonlReader::where() const { return path_ + ":" + std::to_string(line_); }
+
+bool JsonlReader::next(nlohmann::json& value, std::string* error) {
+  while (std::getline(*in_, buffer_)) {
+    ++line_;
+    if (buffer_.find_first_not_of(" \t\r") == std::string::npos) continue;
+    try {
+      value = nlohmann::json::parse(buffer_);
+    } catch (const nlohmann::json::parse_error& e) {
+      std::string msg = "malformed JSON (" + std::string(e.what()) + ")";
+      if (error == nullptr) throw InputError(where() + ": " + msg);
+      *error = msg;
+      value = nullptr;
+      return true;
+    }
+    if (!value.is_object()) {
+      std::string msg = "expected a JSON object";
+      if (error == nullptr) throw InputError(where() + ": " + msg);
+      *error = msg;
+      value = nullptr;
+    }
+    return true;
+  }
+  return false;
+}
+
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
+  if (path_ == "-") return;
+  temp_path_ = path_ + ".tmp-" + std::to_string(::getpid());
+  std::filesystem::path parent = std::filesystem::path(path_).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+    throw InputError(path_ + ": output folder does not exist");
+  }
+  file_ = std::make_unique<std::ofstream>(temp_path_, std::ios::binary | std::ios::trunc);
+  if (!*file_) throw InputError(path_ + ": cannot open for writing");
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (!committed_ && file_) {
+    file_.reset();
+    std::error_code ec;
+    std::filesystem::remove(temp_path_, ec);
+  }
+}
+
+std::ostream& AtomicFileWriter::stream() { return file_ ? *file_ : std::cout; }
+
+void AtomicFileWriter::commit() {
+  if (committed_) return;
+  if (!file_) {
+    std::cout.flush();
+    committed_ = true;
+    return;
+  }
+  file_->flush();
+  if (!*file_) throw RuntimeFailure(path_ + ": write failed");
+  file_->close();
+  std::error_code ec;
+  std::filesystem::rename(temp_path_, path_, ec);
+  if (ec) throw RuntimeFailure(path_ + ": cannot rename temporary file: " + ec.message());
+  committed_ = true;
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text_file_atomic(const std::string& path, const std::string& text) {
+  AtomicFileWriter w(path);
+  w.stream() << text;
+  w.commit();
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::string text = read_text_file(path);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path + ": malformed JSON (" + std::string(e.what()) + ")");
+  }
+}
+
+}  // namespace trajfuse

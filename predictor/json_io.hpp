@@ -1,0 +1,71 @@
+#pragma once
+// JSON at the edges: line-numbered JSONL reading, deterministic writing with
+// full double precision (17 significant digits), and files that appear only
+// when complete (written to a temporary name, renamed on commit).
+#include <cstdio>
+#include <fstream>
+#include <istream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+
+namespace trajfuse {
+
+// "%.17g": every double printed so that it parses back to the same bits.
+std::string format_double(double value);
+
+// Serialises compactly, doubles with 17 significant digits, object keys in the
+// json type's own order. Throws InputError on a non-finite number.
+std::string dump_json(const nlohmann::json& value);
+std::string dump_json(const nlohmann::ordered_json& value);
+
+// Reads one JSON object per line from a file or "-" (stdin). Blank lines are
+// skipped. Errors name the file and line.
+class JsonlReader {
+ public:
+  explicit JsonlReader(const std::string& path);
+  // Returns false at end of input. On a malformed line throws InputError
+  // unless `error` is given, in which case it is filled and true is returned
+  // with `value` null, so that callers can skip bad records.
+  bool next(nlohmann::json& value, std::string* error = nullptr);
+  int line_number() const { return line_; }
+  const std::string& path() const { return path_; }
+  // "path:line" for messages.
+  std::string where() const;
+
+ private:
+  std::string path_;
+  std::unique_ptr<std::ifstream> file_;
+  std::istream* in_ = nullptr;
+  std::string buffer_;
+  int line_ = 0;
+};
+
+// Writes to `path` + ".tmp-<pid>" and renames onto `path` in commit(). A writer
+// destroyed without commit() removes its temporary file, so no partial output
+// that looks complete is ever left behind. "-" writes to stdout directly.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(std::string path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  std::ostream& stream();
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::string temp_path_;
+  std::unique_ptr<std::ofstream> file_;
+  bool committed_ = false;
+};
+
+// Whole-file helpers built on the two above.
+std::string read_text_file(const std::string& path);
+void write_text_file_atomic(const std::string& path, const std::string& text);
+nlohmann::json read_json_file(const std::string& path);
+
+}  // namespace trajfuse

@@ -1,0 +1,35 @@
+# One GoogleTest executable per component folder; every *.cpp in the folder joins it.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(trajfuse_test_suite name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
+    yaml-cpp trajfuse_warnings)
+  target_compile_definitions(${name} PRIVATE
+    TRAJFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TRAJFUSE_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    TRAJFUSE_CLI="$<TARGET_FILE:trajfuse>")
+  add_dependencies(${name} trajfuse)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+trajfuse_test_suite(test_predictor predictor trajfuse_predictor)
+trajfuse_test_suite(test_eval eval trajfuse_eval)
+trajfuse_test_suite(test_apps apps trajfuse_predictor)
+if(TRAJFUSE_WITH_SUMO)
+  trajfuse_test_suite(test_sim sim trajfuse_sim)
+endif()
+
+# Tests in Debian's python3 (numpy): a second language checking the numbers.
+file(GLOB TRAJFUSE_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+if(TRAJFUSE_PY_TESTS)
+  add_test(NAME python_tests COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT
+    "TRAJFUSE_CLI=$<TARGET_FILE:trajfuse>;TRAJFUSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
+endif()
