@@ -1,6 +1,6 @@
 #pragma once
-// A generic extended Kalman filter over any model with f, jacobian, residual
-// and normalize (see UnicycleModel), full-state observation H = I. Fixed-size
+// A generic extended Kalman filter over any model with f_with_jacobian,
+// residual and normalize (see UnicycleModel), full-state observation H = I. Fixed-size
 // Eigen types throughout: no allocation per step.
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -24,8 +24,8 @@ class Ekf {
 
   // x- = f(x, u), P- = F P F^T + Q (method.md section 4).
   void predict(const Control& u) {
-    const auto F = model_.jacobian(x_, u);
-    x_ = model_.f(x_, u);
+    typename Model::Jacobian F;
+    x_ = model_.f_with_jacobian(x_, u, F);
     p_ = F * p_ * F.transpose() + q_;
   }
 

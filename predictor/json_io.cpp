@@ -69,6 +69,20 @@ std::string dump_json(const nlohmann::ordered_json& value) {
   return out;
 }
 
+namespace {
+// Python's json module writes NaN and Infinity, which JSON does not allow, and
+// huge exponents overflow: name those plainly instead of a parser message.
+std::string describe_parse_failure(const std::string& line, const nlohmann::json::exception& e) {
+  if (e.id == 406) return "a number is not finite (overflow): " + std::string(e.what());
+  for (const char* token : {"NaN", "Infinity"}) {
+    if (line.find(token) != std::string::npos) {
+      return std::string("a number is not finite (") + token + " is not valid JSON)";
+    }
+  }
+  return "malformed JSON (" + std::string(e.what()) + ")";
+}
+}  // namespace
+
 JsonlReader::JsonlReader(const std::string& path) : path_(path) {
   if (path == "-") {
     in_ = &std::cin;
@@ -88,8 +102,8 @@ bool JsonlReader::next(nlohmann::json& value, std::string* error) {
     if (buffer_.find_first_not_of(" \t\r") == std::string::npos) continue;
     try {
       value = nlohmann::json::parse(buffer_);
-    } catch (const nlohmann::json::parse_error& e) {
-      std::string msg = "malformed JSON (" + std::string(e.what()) + ")";
+    } catch (const nlohmann::json::exception& e) {
+      std::string msg = describe_parse_failure(buffer_, e);
       if (error == nullptr) throw InputError(where() + ": " + msg);
       *error = msg;
       value = nullptr;

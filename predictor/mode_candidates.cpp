@@ -34,6 +34,33 @@ void CandidateGenerator::filter(const Observations& obs, UnicycleModel::State& x
   P = ekf.covariance();
 }
 
+void CandidateGenerator::rollout(const UnicycleModel::State& x0, const UnicycleModel::Control& u,
+                                 Trajectory& traj) const {
+  traj.resize(config_.horizon, 2);
+  UnicycleModel::State x = x0;
+  if (u[UnicycleModel::OMEGA] == 0.0) {
+    // Straight modes keep theta fixed (theta + 0 and wrap of an in-range
+    // angle are exact), so cos/sin of the heading are computed once; the
+    // result equals applying f step by step bit for bit.
+    const double c = std::cos(x[UnicycleModel::THETA]), s = std::sin(x[UnicycleModel::THETA]);
+    const double dt = model_.dt(), v_max = model_.v_max(), a = u[UnicycleModel::A];
+    for (int t = 0; t < config_.horizon; ++t) {
+      const double v_mid = clip(x[UnicycleModel::V] + a * dt / 2.0, 0.0, v_max);
+      x[UnicycleModel::X] += v_mid * c * dt;
+      x[UnicycleModel::Y] += v_mid * s * dt;
+      x[UnicycleModel::V] = clip(x[UnicycleModel::V] + a * dt, 0.0, v_max);
+      traj(t, 0) = x[UnicycleModel::X];
+      traj(t, 1) = x[UnicycleModel::Y];
+    }
+    return;
+  }
+  for (int t = 0; t < config_.horizon; ++t) {
+    x = model_.f(x, u);
+    traj(t, 0) = x[UnicycleModel::X];
+    traj(t, 1) = x[UnicycleModel::Y];
+  }
+}
+
 void CandidateGenerator::generate(HistoryView history, CandidateSet& out) const {
   const int n = static_cast<int>(history.size());
   if (n < 3 || n > kMaxSteps) {
@@ -64,16 +91,7 @@ void CandidateGenerator::generate(HistoryView history, CandidateSet& out) const 
   out.controls[kRight] = UnicycleModel::Control(0.0, std::min(omega_rep, c.right_max));
 
   // C_k: f applied 1..T times from x_hat (x_hat itself is not part of C_k).
-  for (int k = 0; k < kNumModes; ++k) {
-    Trajectory& traj = out.candidates[k];
-    traj.resize(c.horizon, 2);
-    UnicycleModel::State x = out.state;
-    for (int t = 0; t < c.horizon; ++t) {
-      x = model_.f(x, out.controls[k]);
-      traj(t, 0) = x[UnicycleModel::X];
-      traj(t, 1) = x[UnicycleModel::Y];
-    }
-  }
+  for (int k = 0; k < kNumModes; ++k) rollout(out.state, out.controls[k], out.candidates[k]);
 
   const double abs_a = std::abs(a_rep), abs_w = std::abs(omega_rep);
   auto& s = out.mode_scores;

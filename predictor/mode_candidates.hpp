@@ -43,6 +43,9 @@ class CandidateGenerator {
   // x_hat and P_hat alone (method.md section 4).
   void filter(const Observations& obs, UnicycleModel::State& x, UnicycleModel::Covariance& P) const;
 
+  // C_k: the positions after applying f 1..T times from x0 with constant u.
+  void rollout(const UnicycleModel::State& x0, const UnicycleModel::Control& u, Trajectory& traj) const;
+
   const PredictorConfig& config() const { return config_; }
   int horizon() const { return config_.horizon; }
 

@@ -44,6 +44,25 @@ class UnicycleModel {
     return F;
   }
 
+  // f and its Jacobian at once, sharing the trigonometry (the EKF's predict
+  // step needs both; the results equal f() and jacobian() bit for bit).
+  State f_with_jacobian(const State& x, const Control& u, Jacobian& F) const {
+    const double theta_mid = x[THETA] + u[OMEGA] * dt_ / 2.0;
+    const double v_mid = clip(x[V] + u[A] * dt_ / 2.0, 0.0, v_max_);
+    const double c = std::cos(theta_mid), s = std::sin(theta_mid);
+    F = Jacobian::Identity();
+    F(X, THETA) = -v_mid * s * dt_;
+    F(X, V) = c * dt_;
+    F(Y, THETA) = v_mid * c * dt_;
+    F(Y, V) = s * dt_;
+    State next;
+    next[X] = x[X] + v_mid * c * dt_;
+    next[Y] = x[Y] + v_mid * s * dt_;
+    next[THETA] = wrap_angle(x[THETA] + u[OMEGA] * dt_);
+    next[V] = clip(x[V] + u[A] * dt_, 0.0, v_max_);
+    return next;
+  }
+
   // Innovation z - x with the heading difference wrapped.
   State residual(const State& z, const State& x) const {
     State y = z - x;
