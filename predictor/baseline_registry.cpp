@@ -3,6 +3,7 @@
 #include <functional>
 #include <utility>
 
+#include "predictor/baseline_context_net.hpp"
 #include "predictor/baseline_cv.hpp"
 #include "predictor/baseline_file.hpp"
 #include "predictor/config_reader.hpp"
@@ -21,6 +22,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
          if (o.file.empty()) throw InputError("predictor 'file' needs a predictions file (file.path or --predictions)");
          return std::make_unique<FilePredictor>(o.file);
        }},
+      {"context_net", [](const BaselineOptions& o) { return make_context_net_predictor(o.checkpoint); }},
       {"external", [](const BaselineOptions& o) { return std::make_unique<ExternalPredictor>(o.external); }},
   };
   return entries;
