@@ -1,0 +1,136 @@
+// trajfuse evaluate: samples + predictions -> metrics.json, per_sample.csv,
+// report.md/html and figures (method.md section 9, docs/evaluation.md).
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/command.hpp"
+#include "eval/eval_config.hpp"
+#include "eval/evaluation.hpp"
+#include "eval/evaluation_input.hpp"
+#include "eval/report.hpp"
+#include "predictor/errors.hpp"
+#include "predictor/json_io.hpp"
+#include "predictor/predictor_config.hpp"
+
+namespace trajfuse::cli {
+
+namespace {
+
+struct EvaluateOptions {
+  std::string samples;
+  std::string baseline;
+  std::string fused;
+  std::vector<std::string> predictions;  // NAME=FILE
+  std::string out;
+  std::string config;
+  std::string predictor_config;
+};
+
+std::pair<std::string, std::string> split_named(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size()) {
+    throw InputError("--predictions '" + arg + "': expected NAME=FILE");
+  }
+  std::string name = arg.substr(0, eq);
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) throw InputError("--predictions '" + arg + "': NAME may use letters, digits, '_', '-', '.'");
+  }
+  return {name, arg.substr(eq + 1)};
+}
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+int run_evaluate(const EvaluateOptions& opt) {
+  const EvalConfig config = opt.config.empty() ? EvalConfig{} : load_eval_config(opt.config);
+  const bool fusion = !opt.fused.empty();
+  if (fusion && opt.baseline.empty()) throw InputError("--fused needs --baseline (the predictions it fused)");
+  if (fusion && !opt.predictions.empty()) {
+    throw InputError("--predictions cannot be combined with --fused; run evaluate twice");
+  }
+  if (!fusion && opt.baseline.empty() && opt.predictions.empty()) {
+    throw InputError("give --baseline and --fused, or one or more --predictions NAME=FILE");
+  }
+  nlohmann::ordered_json resolved;
+  resolved["eval"] = eval_config_to_json(config);
+
+  Stopwatch clock;
+  nlohmann::ordered_json timing;
+  const SampleSet samples = read_eval_samples(opt.samples);
+  Evaluation ev;
+  ReportInputs in;
+  in.samples = &samples;
+  PredictorConfig predictor;
+  PredictionSet baseline;
+  FusedSet fused;
+  std::vector<PredictionSet> sets;
+  if (fusion) {
+    predictor = opt.predictor_config.empty() ? PredictorConfig{} : load_predictor_config(opt.predictor_config);
+    resolved["predictor"] = predictor_config_to_json(predictor);
+    baseline = read_prediction_set("baseline", opt.baseline);
+    fused = read_fused_set(opt.fused);
+    timing["read_s"] = clock.lap();
+    // The lead's `--model M` replaces read_fused_set by running the fusion
+    // model on (samples, baseline) into a FusedSet; the rest is unchanged.
+    ev = evaluate_fusion(samples, baseline, fused, predictor, config);
+    in.baseline = &baseline;
+    in.fused = &fused;
+    in.predictor = &predictor;
+  } else {
+    if (!opt.baseline.empty()) sets.push_back(read_prediction_set("baseline", opt.baseline));
+    for (const auto& arg : opt.predictions) {
+      const auto [name, path] = split_named(arg);
+      for (const auto& s : sets) {
+        if (s.name == name) throw InputError("--predictions: NAME '" + name + "' given twice");
+      }
+      sets.push_back(read_prediction_set(name, path));
+    }
+    timing["read_s"] = clock.lap();
+    ev = evaluate_predictions(samples, sets, config);
+    in.sets = &sets;
+  }
+  timing["score_s"] = clock.lap();
+  const std::string summary = write_report(opt.out, ev, in, config, resolved);
+  timing["report_s"] = clock.lap();
+  timing["samples"] = ev.table.rows();
+  // Timings live apart from the byte-identical outputs (architecture.md).
+  write_text_file_atomic((std::filesystem::path(opt.out) / "timing.json").string(), dump_json(timing) + "\n");
+  std::cout << summary;
+  return 0;
+}
+
+}  // namespace
+
+void add_evaluate_command(CLI::App& app, CommandSet& commands) {
+  auto opt = std::make_shared<EvaluateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "evaluate", "samples + predictions -> metrics.json, per_sample.csv, report.md/html, figures");
+  sub->add_option("--samples", opt->samples, "samples JSONL (with the truth future)")->required();
+  sub->add_option("--baseline", opt->baseline, "baseline predictions JSONL ({\"id\", \"modes\", \"probs\"})");
+  sub->add_option("--fused", opt->fused, "fused JSONL from `trajfuse fuse` (needs --baseline)");
+  sub->add_option("--predictions", opt->predictions,
+                  "NAME=FILE predictions JSONL scored side by side (repeatable)");
+  sub->add_option("--out", opt->out, "output folder (created if missing)")->required();
+  sub->add_option("--config", opt->config, "evaluation config YAML (default: built-in, = configs/eval.yaml)");
+  sub->add_option("--predictor-config", opt->predictor_config,
+                  "predictor config YAML for the EKF candidates (default: built-in, = configs/predictor.yaml)");
+  commands.add(sub, [opt] { return run_evaluate(*opt); });
+}
+
+}  // namespace trajfuse::cli

@@ -1,0 +1,231 @@
+#include "eval/evaluation_input.hpp"
+
+#include <fstream>
+
+#include "eval/evaluation_json.hpp"
+#include "eval/hash.hpp"
+#include "predictor/errors.hpp"
+
+namespace trajfuse {
+
+std::string InputFile::where(std::size_t i) const {
+  if (path.empty()) return "<in-process " + role + ">";
+  if (i < lines.size() && lines[i] > 0) return path + ":" + std::to_string(lines[i]);
+  return path;
+}
+
+namespace {
+
+[[noreturn]] void missing(const char* field) {
+  throw InputError(std::string("missing field '") + field + "'");
+}
+
+// Calls `on_line(text, line_number)` for every non-blank line, hashing every
+// byte of the file on the way. Reads in large blocks: getline on 100k long
+// lines is measurably slower.
+template <class OnLine>
+std::string for_each_line(const std::string& path, OnLine on_line) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open for reading");
+  Sha256 hash;
+  std::string carry;
+  std::vector<char> block(1 << 22);
+  int line = 0;
+  auto emit = [&](std::string_view text) {
+    ++line;
+    if (text.find_first_not_of(" \t\r") == std::string_view::npos) return;
+    try {
+      on_line(text, line);
+    } catch (const InputError& e) {
+      throw InputError(path + ":" + std::to_string(line) + ": " + e.what());
+    }
+  };
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0) break;
+    std::string_view chunk(block.data(), got);
+    hash.update(chunk);
+    std::size_t start = 0;
+    for (std::size_t nl = chunk.find('\n'); nl != std::string_view::npos; nl = chunk.find('\n', start)) {
+      if (carry.empty()) {
+        emit(chunk.substr(start, nl - start));
+      } else {
+        carry.append(chunk.substr(start, nl - start));
+        emit(carry);
+        carry.clear();
+      }
+      start = nl + 1;
+    }
+    carry.append(chunk.substr(start));
+  }
+  if (in.bad()) throw InputError(path + ": read failed");
+  if (!carry.empty()) emit(carry);
+  return hash.hex_digest();
+}
+
+void check_same_length(const Trajectory& a, const Trajectory& b, const char* what) {
+  if (a.rows() != b.rows()) throw InputError(std::string(what));
+}
+
+}  // namespace
+
+EvalSample parse_eval_sample(std::string_view line) {
+  JsonCursor c(line);
+  EvalSample s;
+  bool has_id = false, has_history = false, has_future = false;
+  std::string key;
+  c.begin_object();
+  while (c.next_key(key)) {
+    if (key == "id") {
+      s.id = c.id_value("id");
+      has_id = true;
+    } else if (key == "history") {
+      c.points("history", s.history);
+      has_history = true;
+    } else if (key == "future") {
+      c.points("future", s.future);
+      has_future = true;
+    } else if (key == "dt") {
+      s.dt = c.number_value("dt");
+      if (!(s.dt > 0)) c.fail("field 'dt' must be positive");
+    } else if (key == "regime" && !c.peek_null()) {
+      s.regime = c.string_value("regime");
+    } else {
+      c.skip_value();
+    }
+  }
+  c.expect_end();
+  if (!has_id) missing("id");
+  if (!has_history) missing("history");
+  if (!has_future) missing("future");
+  return s;
+}
+
+Prediction parse_prediction(std::string_view line) {
+  JsonCursor c(line);
+  Prediction p;
+  bool has_id = false, has_modes = false, has_probs = false;
+  std::string key;
+  c.begin_object();
+  while (c.next_key(key)) {
+    if (key == "id") {
+      p.id = c.id_value("id");
+      has_id = true;
+    } else if (key == "modes") {
+      if (!c.peek_is('[')) c.fail("field 'modes' must be a non-empty list");
+      // Parse into a reused scratch list, then allocate the modes once:
+      // growing a vector of 520-byte fixed-capacity trajectories dominated
+      // the read time of 100k predictions.
+      thread_local std::vector<Trajectory> scratch;
+      static const std::string modes_field = "modes";
+      c.begin_array();
+      std::size_t k = 0;
+      while (c.next_element()) {
+        if (scratch.size() <= k) scratch.emplace_back();
+        c.trajectory(modes_field, scratch[k++]);
+      }
+      p.modes.assign(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k));
+      has_modes = true;
+    } else if (key == "probs") {
+      c.numbers("probs", p.probs);
+      has_probs = true;
+    } else {
+      c.skip_value();
+    }
+  }
+  c.expect_end();
+  if (!has_id) missing("id");
+  if (!has_modes) missing("modes");
+  if (p.modes.empty()) throw InputError("field 'modes' must be a non-empty list");
+  if (!has_probs) {
+    if (p.modes.size() != 1) throw InputError("missing field 'probs' for a multi-mode prediction");
+    p.probs = {1.0};
+  }
+  if (p.probs.size() != p.modes.size()) throw InputError("field 'probs' must have one number per mode");
+  for (const auto& m : p.modes) check_same_length(m, p.modes.front(), "modes differ in length");
+  return p;
+}
+
+FusedRecord parse_fused_record(std::string_view line) {
+  JsonCursor c(line);
+  FusedRecord r;
+  bool has_id = false, has_weights = false, has_fused = false, has_baseline = false;
+  std::string key;
+  thread_local std::vector<double> weights;
+  c.begin_object();
+  while (c.next_key(key)) {
+    if (key == "id") {
+      r.id = c.id_value("id");
+      has_id = true;
+    } else if (key == "weights") {
+      c.numbers("weights", weights);
+      if (weights.size() != kNumFusionCandidates) {
+        c.fail("field 'weights' must hold 6 numbers (C_0..C_5)");
+      }
+      for (std::size_t k = 0; k < weights.size(); ++k) r.weights[k] = weights[k];
+      has_weights = true;
+    } else if (key == "fused") {
+      c.trajectory("fused", r.fused);
+      has_fused = true;
+    } else if (key == "baseline") {
+      c.trajectory("baseline", r.baseline);
+      has_baseline = true;
+    } else {
+      c.skip_value();
+    }
+  }
+  c.expect_end();
+  if (!has_id) missing("id");
+  if (!has_weights) missing("weights");
+  if (!has_fused) missing("fused");
+  if (!has_baseline) missing("baseline");
+  check_same_length(r.fused, r.baseline, "fields 'fused' and 'baseline' differ in length");
+  return r;
+}
+
+SampleSet read_eval_samples(const std::string& path) {
+  SampleSet set;
+  set.file.role = "samples";
+  set.file.path = path;
+  set.file.sha256 = for_each_line(path, [&](std::string_view text, int line) {
+    set.records.push_back(parse_eval_sample(text));
+    set.file.lines.push_back(line);
+  });
+  return set;
+}
+
+PredictionSet read_prediction_set(const std::string& name, const std::string& path) {
+  PredictionSet set;
+  set.name = name;
+  set.file.role = name == "baseline" ? "baseline" : "predictions:" + name;
+  set.file.path = path;
+  set.file.sha256 = for_each_line(path, [&](std::string_view text, int line) {
+    set.records.push_back(parse_prediction(text));
+    set.file.lines.push_back(line);
+  });
+  return set;
+}
+
+FusedSet read_fused_set(const std::string& path) {
+  FusedSet set;
+  set.file.role = "fused";
+  set.file.path = path;
+  set.file.sha256 = for_each_line(path, [&](std::string_view text, int line) {
+    set.records.push_back(parse_fused_record(text));
+    set.file.lines.push_back(line);
+  });
+  return set;
+}
+
+EvalSample eval_sample_from(const Sample& s) {
+  EvalSample e;
+  e.id = s.id;
+  e.dt = s.dt;
+  e.history = s.history;
+  e.future = s.future;
+  e.regime = s.regime;
+  return e;
+}
+
+}  // namespace trajfuse

@@ -1,0 +1,72 @@
+#pragma once
+// The plain per-sample data `trajfuse evaluate` scores, and the readers that
+// load it from JSON Lines. Everything is validated here, at the edge; errors
+// name "file:line: field". The fused records can equally come from the fusion
+// model run in-process: fill a FusedSet without a path.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "predictor/sample.hpp"
+#include "predictor/types.hpp"
+
+namespace trajfuse {
+
+// What evaluation needs of a sample (architecture.md "Sample"); the other
+// fields (neighbours, map, ...) are skipped when reading.
+struct EvalSample {
+  std::string id;
+  double dt = 0.5;
+  std::vector<Point2> history;
+  std::vector<Point2> future;
+  std::string regime;  // "" when the file has none; then labelled from the truth
+};
+
+inline constexpr int kNumFusionCandidates = 6;  // C_0 (baseline) and C_1..C_5 (EKF)
+
+// One record of `trajfuse fuse`: {"id", "weights": [6], "fused": [T][2], "baseline": [T][2]}.
+struct FusedRecord {
+  std::string id;
+  std::array<double, kNumFusionCandidates> weights{};
+  Trajectory fused;
+  Trajectory baseline;
+};
+
+// A loaded file: its records in file order, their line numbers (0 when the
+// records were made in-process) and the file's SHA-256.
+struct InputFile {
+  std::string role;  // "samples", "baseline", "fused", "predictions:NAME"
+  std::string path;  // "" for in-process records
+  std::string sha256;
+  std::vector<int> lines;
+  // "path:line" for record i, "path" or "<in-process ROLE>" without lines.
+  std::string where(std::size_t i) const;
+};
+
+struct SampleSet {
+  InputFile file;
+  std::vector<EvalSample> records;
+};
+struct PredictionSet {
+  std::string name;  // "baseline" or the NAME of --predictions NAME=FILE
+  InputFile file;
+  std::vector<Prediction> records;
+};
+struct FusedSet {
+  InputFile file;
+  std::vector<FusedRecord> records;
+};
+
+// Fast readers (eval/evaluation_json.hpp); hash the bytes as they read them.
+SampleSet read_eval_samples(const std::string& path);
+PredictionSet read_prediction_set(const std::string& name, const std::string& path);
+FusedSet read_fused_set(const std::string& path);
+
+// One-line parsers, exposed for tests: the same validation as the readers.
+EvalSample parse_eval_sample(std::string_view line);
+Prediction parse_prediction(std::string_view line);
+FusedRecord parse_fused_record(std::string_view line);
+
+EvalSample eval_sample_from(const Sample& s);
+
+}  // namespace trajfuse

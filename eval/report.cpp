@@ -1,0 +1,174 @@
+// report.md, report.html and writing every output of `trajfuse evaluate`.
+#include "eval/report.hpp"
+
+#include <filesystem>
+
+#include "eval/svg.hpp"
+#include "predictor/errors.hpp"
+#include "predictor/json_io.hpp"
+
+namespace trajfuse {
+
+namespace {
+
+std::string kind_sentence(const Evaluation& ev) {
+  if (ev.kind == EvaluationKind::kFusion) {
+    return "Fusion evaluation: baseline (most probable mode C_0), the five EKF candidates "
+           "C_1..C_5, their weighted mean C_bar, both oracles and the learned fusion "
+           "(method.md section 9).";
+  }
+  std::string s = "Predictions side by side:";
+  for (const auto& n : ev.predictors) s += " " + n;
+  return s + ".";
+}
+
+std::string provenance_line(const nlohmann::ordered_json& metrics) {
+  const auto& p = metrics["provenance"];
+  return "trajfuse " + p["trajfuse_version"].get<std::string>() + " (commit " +
+         p["git_commit"].get<std::string>() + ", " + p["build_type"].get<std::string>() +
+         " build), config sha256 " + metrics["config_sha256"].get<std::string>().substr(0, 16) +
+         "..., bootstrap seed " + std::to_string(metrics["seeds"]["bootstrap"].get<unsigned long long>());
+}
+
+std::string html_table(const TextTable& t) {
+  std::string s = "<table>\n<caption>" + xml_escape(t.title) + "</caption>\n<thead><tr>";
+  for (const auto& h : t.header) s += "<th>" + xml_escape(h) + "</th>";
+  s += "</tr></thead>\n<tbody>\n";
+  for (const auto& row : t.rows) {
+    s += "<tr>";
+    for (std::size_t c = 0; c < row.size(); ++c) s += (c == 0 ? "<th scope=\"row\">" : "<td>") + xml_escape(row[c]) + (c == 0 ? "</th>" : "</td>");
+    s += "</tr>\n";
+  }
+  s += "</tbody>\n</table>\n";
+  if (!t.note.empty()) s += "<p class=\"note\">" + xml_escape(t.note) + "</p>\n";
+  return s;
+}
+
+// The <svg> element of a figure file, without its XML declaration.
+std::string inline_svg(const std::string& file_text) {
+  const auto start = file_text.find("<svg");
+  return start == std::string::npos ? file_text : file_text.substr(start);
+}
+
+}  // namespace
+
+std::string report_markdown(const Evaluation& ev, const std::vector<Figure>& figures,
+                            const nlohmann::ordered_json& metrics) {
+  std::string s = "# trajfuse evaluation\n\n" + kind_sentence(ev) + "\n\n";
+  s += "- " + provenance_line(metrics) + "\n";
+  s += "- samples: " + std::to_string(ev.table.rows()) + "\n";
+  for (const auto& f : ev.inputs) {
+    s += "- input " + f.role + ": `" + (f.path.empty() ? std::string("<in-process>") : f.path) + "` (" +
+         std::to_string(f.lines.size()) + " records, sha256 " + f.sha256.substr(0, 16) + "...)\n";
+  }
+  s += "\n## All samples\n\n";
+  for (const auto& t : report_tables(ev, 0)) s += render_markdown_table(t);
+  s += "## Per regime\n\n";
+  for (const auto& t : regime_tables(ev)) s += render_markdown_table(t);
+  s += "## Figures\n\n";
+  for (const auto& f : figures) s += "![" + f.title + "](" + f.file + ")\n\n" + f.caption + "\n\n";
+  s += "## Details per regime\n\n";
+  for (std::size_t g = 1; g < ev.groups.size(); ++g) {
+    s += "### Regime " + ev.groups[g].name + " (n = " + std::to_string(ev.groups[g].count) + ")\n\n";
+    if (ev.groups[g].count == 0) {
+      s += "No samples.\n\n";
+      continue;
+    }
+    for (const auto& t : report_tables(ev, g)) s += render_markdown_table(t);
+  }
+  return s;
+}
+
+std::string report_html(const Evaluation& ev, const std::vector<Figure>& figures,
+                        const nlohmann::ordered_json& metrics) {
+  // Self-contained: inline CSS and SVG only; no scripts, fonts, images or links.
+  std::string s =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<title>trajfuse evaluation</title>\n<style>\n"
+      "body{font-family:\"DejaVu Sans\",Arial,Helvetica,sans-serif;margin:2em auto;max-width:1100px;color:#222;padding:0 1em}\n"
+      "table{border-collapse:collapse;margin:1em 0 .3em}\n"
+      "caption{text-align:left;font-weight:bold;padding:.3em 0}\n"
+      "th,td{border:1px solid #ccc;padding:.25em .6em}\n"
+      "td{text-align:right;font-variant-numeric:tabular-nums}\n"
+      "thead th{background:#f2f2f2}\ntbody th{text-align:left;font-weight:normal}\n"
+      ".note{color:#555;font-size:.9em;margin:0 0 1.2em}\n"
+      "figure{margin:1.5em 0}\nfigcaption{color:#444;font-size:.9em;max-width:800px}\n"
+      "svg{max-width:100%;height:auto}\n.examples{display:flex;flex-wrap:wrap;gap:1em}\n"
+      ".examples figure{margin:0}\n"
+      "</style>\n</head>\n<body>\n<h1>trajfuse evaluation</h1>\n";
+  s += "<p>" + xml_escape(kind_sentence(ev)) + "</p>\n<ul>\n";
+  s += "<li>" + xml_escape(provenance_line(metrics)) + "</li>\n";
+  s += "<li>samples: " + std::to_string(ev.table.rows()) + "</li>\n";
+  for (const auto& f : ev.inputs) {
+    s += "<li>input " + xml_escape(f.role) + ": <code>" +
+         xml_escape(f.path.empty() ? std::string("<in-process>") : f.path) + "</code> (" +
+         std::to_string(f.lines.size()) + " records, sha256 <code>" + f.sha256.substr(0, 16) +
+         "...</code>)</li>\n";
+  }
+  s += "</ul>\n<h2>All samples</h2>\n";
+  for (const auto& t : report_tables(ev, 0)) s += html_table(t);
+  s += "<h2>Per regime</h2>\n";
+  for (const auto& t : regime_tables(ev)) s += html_table(t);
+  s += "<h2>Figures</h2>\n";
+  bool in_examples = false;
+  for (const auto& f : figures) {
+    const bool example = f.file.rfind("figures/example_", 0) == 0;
+    if (example && !in_examples) {
+      s += "<h2>Qualitative examples</h2>\n<p>Per regime, the samples at the quantiles (j + 0.5) / n "
+           "of the ranking by improvement (docs/evaluation.md).</p>\n<div class=\"examples\">\n";
+      in_examples = true;
+    }
+    s += "<figure>\n" + inline_svg(f.svg) + "<figcaption>" + xml_escape(f.caption) + "</figcaption>\n</figure>\n";
+  }
+  if (in_examples) s += "</div>\n";
+  s += "<h2>Details per regime</h2>\n";
+  for (std::size_t g = 1; g < ev.groups.size(); ++g) {
+    s += "<details>\n<summary>Regime " + xml_escape(ev.groups[g].name) + " (n = " +
+         std::to_string(ev.groups[g].count) + ")</summary>\n";
+    if (ev.groups[g].count == 0) {
+      s += "<p>No samples.</p>\n";
+    } else {
+      for (const auto& t : report_tables(ev, g)) s += html_table(t);
+    }
+    s += "</details>\n";
+  }
+  s += "</body>\n</html>\n";
+  return s;
+}
+
+std::string write_report(const std::string& dir, const Evaluation& ev, const ReportInputs& in,
+                         const EvalConfig& config, const nlohmann::ordered_json& resolved_config) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "figures", ec);
+  if (ec) throw RuntimeFailure(dir + ": cannot create the output folder: " + ec.message());
+  const nlohmann::ordered_json metrics = metrics_json(ev, config, resolved_config);
+  const std::vector<Figure> figures = build_figures(ev, in, config);
+  const fs::path root(dir);
+  // Stale example figures of an earlier run would mislead: only this run's remain.
+  for (const auto& entry : fs::directory_iterator(root / "figures", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("example_", 0) == 0 && entry.path().extension() == ".svg") {
+      bool ours = false;
+      for (const auto& f : figures) ours = ours || fs::path(f.file).filename() == name;
+      if (!ours) fs::remove(entry.path(), ec);
+    }
+  }
+  for (const auto& f : figures) write_text_file_atomic((root / f.file).string(), f.svg);
+  write_text_file_atomic((root / "per_sample.csv").string(), per_sample_csv(ev));
+  write_text_file_atomic((root / "report.md").string(), report_markdown(ev, figures, metrics));
+  write_text_file_atomic((root / "report.html").string(), report_html(ev, figures, metrics));
+  // metrics.json last: its presence marks a complete output folder.
+  write_text_file_atomic((root / "metrics.json").string(), dump_json(metrics) + "\n");
+
+  std::string summary;
+  const auto tables = report_tables(ev, 0);
+  summary += render_text_table(tables.at(0));
+  if (ev.kind == EvaluationKind::kFusion) summary += "\n" + render_text_table(tables.at(1));
+  summary += "\n" + render_text_table(regime_tables(ev).at(0));
+  summary += "\nreport: " + (root / "report.html").string() + " (also report.md, metrics.json, "
+             "per_sample.csv, " + std::to_string(figures.size()) + " figures in figures/)\n";
+  return summary;
+}
+
+}  // namespace trajfuse
