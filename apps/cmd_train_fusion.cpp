@@ -1,0 +1,121 @@
+// trajfuse train-fusion: training samples + held-out samples + baseline
+// predictions -> fusion checkpoint (method.md sections 6 to 8, docs/fusion.md).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "apps/command.hpp"
+#include "predictor/checkpoint.hpp"
+#include "predictor/errors.hpp"
+#include "predictor/fusion_data.hpp"
+#include "predictor/fusion_training.hpp"
+#include "predictor/json_io.hpp"
+
+namespace trajfuse::cli {
+
+namespace {
+
+struct TrainFusionOptions {
+  std::string train;
+  std::string heldout;
+  std::string baseline;
+  std::string config;
+  std::string predictor_config;
+  std::string out;
+  std::string timing;
+  bool quiet = false;
+};
+
+nlohmann::ordered_json file_record(const std::string& path, const char* count_key, std::size_t count) {
+  return {{count_key, count}, {"fnv1a64", fnv1a64_hex(read_text_file(path))}};
+}
+
+int run_train_fusion(const TrainFusionOptions& opt) {
+  const auto start = std::chrono::steady_clock::now();
+  const FusionConfig config = opt.config.empty() ? FusionConfig{} : load_fusion_config(opt.config);
+  const PredictorConfig predictor =
+      opt.predictor_config.empty() ? PredictorConfig{} : load_predictor_config(opt.predictor_config);
+
+  const std::vector<Sample> train = read_samples(opt.train);
+  const std::vector<Sample> heldout = read_samples(opt.heldout);
+  const std::vector<Prediction> baselines = read_predictions(opt.baseline);
+  check_disjoint(train, opt.train, heldout, opt.heldout);
+  const FeatureBuilder builder(predictor, config.frame);
+  const double beta = config.objective.smooth_l1_beta;
+  const FusionDataset train_set = build_fusion_dataset(
+      builder, train, match_baselines(train, opt.train, baselines, opt.baseline), beta, opt.train);
+  const FusionDataset heldout_set = build_fusion_dataset(
+      builder, heldout, match_baselines(heldout, opt.heldout, baselines, opt.baseline), beta, opt.heldout);
+  const double prepare_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (!opt.quiet) {
+    std::printf("train-fusion: %d training, %d held-out samples, %d features, network %d",
+                train_set.size(), heldout_set.size(), builder.layout().length(), builder.layout().length());
+    for (int h : config.hidden) std::printf(" -> %d", h);
+    std::printf(" -> %d, %d epochs, batch %d, %d thread(s)\n", kNumFusionCandidates, config.epochs,
+                config.batch_size, config.threads);
+  }
+  std::vector<double> epoch_seconds;
+  FusionModel model = train_fusion(predictor, config, train_set, heldout_set,
+                                   [&](const EpochRecord& e, double seconds) {
+    epoch_seconds.push_back(seconds);
+    if (opt.quiet) return;
+    std::printf("epoch %3d/%d  loss %.5f (smooth_l1 %.5f  ce %.5f  base %.5f  guard %.5f)"
+                "  held-out ADE %.4f m  FDE %.4f m  [%.2f s]\n",
+                e.epoch, config.epochs, e.loss, e.terms.smooth_l1, e.terms.cross_entropy,
+                e.terms.baseline_retention, e.terms.guard, e.heldout_ade, e.heldout_fde, seconds);
+    std::fflush(stdout);
+  });
+
+  nlohmann::ordered_json inputs;
+  inputs["train"] = file_record(opt.train, "samples", train.size());
+  inputs["heldout"] = file_record(opt.heldout, "samples", heldout.size());
+  inputs["baseline"] = file_record(opt.baseline, "predictions", baselines.size());
+  model.provenance = fusion_provenance(predictor, config, inputs);
+  save_checkpoint(opt.out, model);
+
+  const double total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!opt.timing.empty()) {
+    nlohmann::ordered_json t;
+    t["format"] = "trajfuse.timing/1";
+    t["command"] = "train-fusion";
+    t["threads"] = config.threads;
+    t["prepare_seconds"] = prepare_seconds;
+    t["epoch_seconds"] = epoch_seconds;
+    t["total_seconds"] = total_seconds;
+    write_text_file_atomic(opt.timing, dump_json(t) + "\n");
+  }
+  if (!opt.quiet) {
+    const TrainingSummary& s = model.training;
+    std::printf("kept epoch %d: held-out ADE %.4f m, FDE %.4f m (baseline ADE %.4f m, oracle ADE %.4f m)"
+                " -> %s  [%.1f s]\n",
+                s.best_epoch, s.heldout_ade, s.heldout_fde, s.heldout_baseline_ade,
+                s.heldout_oracle_ade, opt.out.c_str(), total_seconds);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_train_fusion_command(CLI::App& app, CommandSet& commands) {
+  auto opt = std::make_shared<TrainFusionOptions>();
+  CLI::App* sub = app.add_subcommand("train-fusion", "samples + baseline predictions -> fusion checkpoint");
+  sub->add_option("--train", opt->train, "training samples JSONL")->required();
+  sub->add_option("--heldout", opt->heldout, "held-out samples JSONL (checkpoint selection)")->required();
+  sub->add_option("--baseline", opt->baseline,
+                  "baseline predictions JSONL covering every training and held-out sample")
+      ->required();
+  sub->add_option("--config", opt->config, "fusion config YAML (default: built-in, = configs/fusion.yaml)");
+  sub->add_option("--predictor-config", opt->predictor_config,
+                  "EKF candidate config YAML (default: built-in, = configs/predictor.yaml)");
+  sub->add_option("--out", opt->out, "checkpoint JSON to write")->required();
+  sub->add_option("--timing", opt->timing, "also write wall times to this timing.json");
+  sub->add_flag("--quiet", opt->quiet, "no per-epoch progress");
+  commands.add(sub, [opt] { return run_train_fusion(*opt); });
+}
+
+}  // namespace trajfuse::cli

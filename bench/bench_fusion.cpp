@@ -1,0 +1,112 @@
+// Fusion benchmarks (docs/fusion.md): training throughput at the paper's scale
+// (70,934 training samples, default config: 99 -> 128 -> 128 -> 6, batch 512,
+// 2 threads) and inference per agent (EKF candidates + features + network) on
+// one core, single-agent and batched. Synthetic data, see
+// tests/predictor/test_fusion_synthetic.hpp.
+#include <benchmark/benchmark.h>
+
+#include "predictor/fusion_data.hpp"
+#include "predictor/fusion_pipeline.hpp"
+#include "predictor/fusion_training.hpp"
+#include "tests/predictor/test_fusion_synthetic.hpp"
+
+namespace {
+
+using namespace trajfuse;
+
+constexpr int kPaperTrainSamples = 70934;
+constexpr int kHeldoutSamples = 9274;
+
+FusionDataset dataset(const test::SyntheticSet& set, const FeatureBuilder& builder) {
+  std::vector<const Trajectory*> baselines;
+  for (const auto& p : set.baselines) baselines.push_back(&p.most_probable());
+  return build_fusion_dataset(builder, set.samples, baselines, 1.0, "synthetic");
+}
+
+struct TrainingData {
+  FusionDataset train, heldout;
+};
+
+const TrainingData& training_data() {
+  static const TrainingData data = [] {
+    const FeatureBuilder builder(PredictorConfig{}, FeatureFrame::kHeading);
+    return TrainingData{dataset(test::make_synthetic_set("train", kPaperTrainSamples, 1), builder),
+                        dataset(test::make_synthetic_set("heldout", kHeldoutSamples, 2), builder)};
+  }();
+  return data;
+}
+
+// Arg: epochs. Reports samples/s (sample passes through forward+backward).
+void BM_TrainFusion(benchmark::State& state) {
+  const TrainingData& data = training_data();
+  FusionConfig config;  // the defaults of configs/fusion.yaml
+  config.epochs = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    FusionModel model = train_fusion(PredictorConfig{}, config, data.train, data.heldout);
+    benchmark::DoNotOptimize(model.training.heldout_ade);
+  }
+  state.counters["samples_per_s"] = benchmark::Counter(
+      static_cast<double>(kPaperTrainSamples) * config.epochs, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_TrainFusion)->Arg(1)->Arg(40)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+FusionModel inference_model() {
+  const TrainingData& data = training_data();
+  FusionModel model;
+  model.stats = FeatureStats::compute(data.train.features, model.fusion.std_floor);
+  model.network = DenseNetwork<double>({99, 128, 128, 6});
+  model.network.initialize(7);
+  return model;
+}
+
+void BM_FuseOneAgent(benchmark::State& state) {
+  const test::SyntheticSet set = test::make_synthetic_set("bench", 256, 3);
+  FusionPipeline pipeline(inference_model());
+  FusionResult out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % set.samples.size();
+    pipeline.fuse(set.samples[k].history, set.baselines[k].most_probable(), out);
+    benchmark::DoNotOptimize(out.weights);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_FuseOneAgent);
+
+// Arg: agents per call (e.g. everyone in a simulation tick).
+void BM_FuseBatch(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const test::SyntheticSet set = test::make_synthetic_set("bench", static_cast<int>(n), 3);
+  FusionPipeline pipeline(inference_model());
+  std::vector<HistoryView> histories;
+  std::vector<const Trajectory*> baselines;
+  for (std::size_t i = 0; i < n; ++i) {
+    histories.emplace_back(set.samples[i].history);
+    baselines.push_back(&set.baselines[i].most_probable());
+  }
+  std::vector<FusionResult> out(n);
+  for (auto _ : state) {
+    pipeline.fuse_batch(histories, baselines, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_FuseBatch)->Arg(32)->Arg(256);
+
+// The EKF candidates alone, to split the per-agent cost.
+void BM_CandidatesOneAgent(benchmark::State& state) {
+  const test::SyntheticSet set = test::make_synthetic_set("bench", 256, 3);
+  const CandidateGenerator generator{PredictorConfig{}};
+  CandidateSet out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    generator.generate(set.samples[i++ % set.samples.size()].history, out);
+    benchmark::DoNotOptimize(out.mode_probs);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CandidatesOneAgent);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,340 @@
+#include "predictor/checkpoint.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "predictor/errors.hpp"
+#include "predictor/json_io.hpp"
+#include "predictor/version.hpp"
+
+namespace trajfuse {
+
+namespace {
+
+// The member that closes every checkpoint; the checksum covers the bytes before it.
+constexpr std::string_view kChecksumKey = ",\"checksum\":\"";
+
+using Json = nlohmann::ordered_json;
+
+// Strict field access with the key path in every message.
+class Reader {
+ public:
+  explicit Reader(std::string name) : name_(std::move(name)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw InputError(name_ + ": field '" + path + "' " + what);
+  }
+  const Json& get(const Json& j, const std::string& key, const std::string& path) const {
+    if (!j.is_object()) fail(path, "must be an object");
+    auto it = j.find(key);
+    if (it == j.end()) fail(join(path, key), "is missing");
+    return *it;
+  }
+  const Json& object(const Json& j, const std::string& key, const std::string& path) const {
+    const Json& v = get(j, key, path);
+    if (!v.is_object()) fail(join(path, key), "must be an object");
+    return v;
+  }
+  double number(const Json& j, const std::string& key, const std::string& path) const {
+    return as_number(get(j, key, path), join(path, key));
+  }
+  double as_number(const Json& v, const std::string& path) const {
+    if (!v.is_number()) fail(path, "must be a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(path, "must be finite");
+    return x;
+  }
+  int integer(const Json& j, const std::string& key, const std::string& path) const {
+    const Json& v = get(j, key, path);
+    if (!v.is_number_integer()) fail(join(path, key), "must be a whole number");
+    return v.get<int>();
+  }
+  std::string string(const Json& j, const std::string& key, const std::string& path) const {
+    const Json& v = get(j, key, path);
+    if (!v.is_string()) fail(join(path, key), "must be a string");
+    return v.get<std::string>();
+  }
+  std::vector<double> numbers(const Json& j, const std::string& key, const std::string& path,
+                              std::size_t expected) const {
+    const Json& v = get(j, key, path);
+    const std::string p = join(path, key);
+    if (!v.is_array()) fail(p, "must be a list of numbers");
+    if (v.size() != expected) {
+      fail(p, "has " + std::to_string(v.size()) + " numbers, expected " + std::to_string(expected));
+    }
+    std::vector<double> out;
+    out.reserve(expected);
+    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(as_number(v[i], p + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+};
+
+std::vector<std::string> candidate_names() {
+  std::vector<std::string> names = {"baseline"};
+  for (auto m : kModeNames) names.emplace_back(m);
+  return names;
+}
+
+nlohmann::ordered_json layout_to_json(const FeatureLayout& l) {
+  nlohmann::ordered_json blocks = nlohmann::ordered_json::array();
+  auto add = [&](const std::string& name, int offset, int size) {
+    blocks.push_back({{"block", name}, {"offset", offset}, {"size", size}});
+  };
+  add("baseline", l.baseline_offset(), l.trajectory_size());
+  for (int k = 1; k <= l.modes; ++k) {
+    add(std::string(kModeNames[k - 1]) + "_minus_baseline", l.delta_offset(k), l.trajectory_size());
+  }
+  add("weighted_mean_minus_baseline", l.mean_delta_offset(), l.trajectory_size());
+  add("mode_probs", l.probs_offset(), l.modes);
+  add("most_probable_mode_onehot", l.onehot_offset(), l.modes);
+  add("motion_summary", l.summary_offset(), kMotionSummarySize);
+  return blocks;
+}
+
+std::string format_hex(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string fnv1a64_hex(std::string_view bytes) { return format_hex(fnv1a64(bytes)); }
+
+nlohmann::ordered_json fusion_configs_to_json(const PredictorConfig& predictor, const FusionConfig& fusion) {
+  nlohmann::ordered_json j;
+  j["predictor"] = predictor_config_to_json(predictor);
+  j["fusion"] = fusion_config_to_json(fusion);
+  return j;
+}
+
+nlohmann::ordered_json fusion_provenance(const PredictorConfig& predictor, const FusionConfig& fusion,
+                                         const nlohmann::ordered_json& inputs) {
+  nlohmann::ordered_json p;
+  p["trajfuse_version"] = kVersion;
+  p["git_commit"] = kGitCommit;
+  p["build_type"] = kBuildType;
+  p["config_hash"] = "fnv1a64:" + fnv1a64_hex(dump_json(fusion_configs_to_json(predictor, fusion)));
+  p["seed"] = fusion.seed;
+  p["inputs"] = inputs;
+  return p;
+}
+
+std::string checkpoint_to_text(const FusionModel& m) {
+  const FeatureLayout layout = m.layout();
+  nlohmann::ordered_json j;
+  j["format"] = kFusionCheckpointFormat;
+  j["provenance"] = m.provenance;
+  j["config"] = fusion_configs_to_json(m.predictor, m.fusion);
+
+  nlohmann::ordered_json features;
+  features["frame"] = feature_frame_name(m.fusion.frame);
+  features["horizon"] = layout.horizon;
+  features["modes"] = layout.modes;
+  features["length"] = layout.length();
+  features["layout"] = layout_to_json(layout);
+  features["mean"] = m.stats.mean;
+  features["std"] = m.stats.std;
+  j["features"] = std::move(features);
+
+  nlohmann::ordered_json network;
+  network["hidden_activation"] = "relu";
+  network["output"] = "softmax";
+  network["candidates"] = candidate_names();
+  nlohmann::ordered_json layers = nlohmann::ordered_json::array();
+  for (int l = 0; l < m.network.num_layers(); ++l) {
+    const auto& layer = m.network.layer(l);
+    nlohmann::ordered_json weight = nlohmann::ordered_json::array();
+    for (Eigen::Index r = 0; r < layer.weight.rows(); ++r) {
+      nlohmann::ordered_json row = nlohmann::ordered_json::array();
+      for (Eigen::Index c = 0; c < layer.weight.cols(); ++c) row.push_back(layer.weight(r, c));
+      weight.push_back(std::move(row));
+    }
+    nlohmann::ordered_json bias = nlohmann::ordered_json::array();
+    for (Eigen::Index r = 0; r < layer.bias.size(); ++r) bias.push_back(layer.bias(r));
+    layers.push_back({{"in", layer.weight.cols()}, {"out", layer.weight.rows()},
+                      {"weight", std::move(weight)}, {"bias", std::move(bias)}});
+  }
+  network["layers"] = std::move(layers);
+  j["network"] = std::move(network);
+
+  const TrainingSummary& t = m.training;
+  nlohmann::ordered_json training;
+  training["epochs"] = t.epochs;
+  training["best_epoch"] = t.best_epoch;
+  training["heldout_ade"] = t.heldout_ade;
+  training["heldout_fde"] = t.heldout_fde;
+  training["heldout_baseline_ade"] = t.heldout_baseline_ade;
+  training["heldout_oracle_ade"] = t.heldout_oracle_ade;
+  training["train_samples"] = t.train_samples;
+  training["heldout_samples"] = t.heldout_samples;
+  nlohmann::ordered_json history = nlohmann::ordered_json::array();
+  for (const auto& e : t.history) {
+    history.push_back({{"epoch", e.epoch},
+                       {"loss", e.loss},
+                       {"smooth_l1", e.terms.smooth_l1},
+                       {"cross_entropy", e.terms.cross_entropy},
+                       {"baseline_retention", e.terms.baseline_retention},
+                       {"guard", e.terms.guard},
+                       {"heldout_ade", e.heldout_ade},
+                       {"heldout_fde", e.heldout_fde}});
+  }
+  training["history"] = std::move(history);
+  j["training"] = std::move(training);
+
+  std::string body = dump_json(j);
+  body.pop_back();  // the closing '}' of the object: the checksum member goes last
+  body += kChecksumKey;
+  const std::string covered = body.substr(0, body.size() - kChecksumKey.size());
+  return body + "fnv1a64:" + fnv1a64_hex(covered) + "\"}\n";
+}
+
+FusionModel checkpoint_from_text(const std::string& text, const std::string& name) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InputError(name + ": not a complete JSON document (truncated or corrupted checkpoint?): " +
+                     e.what());
+  }
+  Reader r(name);
+  if (!j.is_object()) throw InputError(name + ": a checkpoint must be a JSON object");
+  const std::string format = r.string(j, "format", "");
+  if (format != kFusionCheckpointFormat) {
+    throw InputError(name + ": field 'format' is '" + format + "', this build reads '" +
+                     kFusionCheckpointFormat + "'");
+  }
+  // Checksum: over the bytes before the final ,"checksum":" member.
+  const std::string stored = r.string(j, "checksum", "");
+  const std::size_t at = text.rfind(kChecksumKey);
+  if (at == std::string::npos) r.fail("checksum", "must be the last member of the document");
+  const std::string expected = "fnv1a64:" + fnv1a64_hex(std::string_view(text).substr(0, at));
+  if (stored != expected) {
+    throw InputError(name + ": checksum mismatch (stored " + stored + ", content hashes to " +
+                     expected + "): the checkpoint was edited or corrupted");
+  }
+
+  FusionModel m;
+  m.provenance = r.object(j, "provenance", "");
+  const Json& config = r.object(j, "config", "");
+  m.predictor = predictor_config_from_yaml(r.object(config, "predictor", "config").dump(),
+                                           name + ": config.predictor");
+  m.fusion = fusion_config_from_yaml(r.object(config, "fusion", "config").dump(),
+                                     name + ": config.fusion");
+  const FeatureLayout layout = m.layout();
+
+  const Json& features = r.object(j, "features", "");
+  if (r.string(features, "frame", "features") != feature_frame_name(m.fusion.frame)) {
+    r.fail("features.frame", "disagrees with config.fusion.features.frame");
+  }
+  if (r.integer(features, "horizon", "features") != layout.horizon) {
+    r.fail("features.horizon", "disagrees with config.predictor.sample.horizon");
+  }
+  if (r.integer(features, "modes", "features") != layout.modes) {
+    r.fail("features.modes", "must be " + std::to_string(layout.modes));
+  }
+  if (r.integer(features, "length", "features") != layout.length()) {
+    r.fail("features.length", "must be " + std::to_string(layout.length()) + " for horizon " +
+                                  std::to_string(layout.horizon));
+  }
+  const auto n_features = static_cast<std::size_t>(layout.length());
+  m.stats.mean = r.numbers(features, "mean", "features", n_features);
+  m.stats.std = r.numbers(features, "std", "features", n_features);
+  for (std::size_t i = 0; i < n_features; ++i) {
+    if (!(m.stats.std[i] > 0)) r.fail("features.std[" + std::to_string(i) + "]", "must be positive");
+  }
+
+  const Json& network = r.object(j, "network", "");
+  if (r.string(network, "hidden_activation", "network") != "relu") {
+    r.fail("network.hidden_activation", "must be 'relu'");
+  }
+  if (r.string(network, "output", "network") != "softmax") r.fail("network.output", "must be 'softmax'");
+  const Json& layers = r.get(network, "layers", "network");
+  std::vector<int> sizes = {layout.length()};
+  sizes.insert(sizes.end(), m.fusion.hidden.begin(), m.fusion.hidden.end());
+  sizes.push_back(kNumFusionCandidates);
+  if (!layers.is_array() || layers.size() + 1 != sizes.size()) {
+    r.fail("network.layers", "must hold " + std::to_string(sizes.size() - 1) +
+                                 " layers (config.fusion.network.hidden plus the output layer)");
+  }
+  m.network = DenseNetwork<double>(sizes);
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    const std::string path = "network.layers[" + std::to_string(l) + "]";
+    const Json& layer = layers[l];
+    const int in = r.integer(layer, "in", path), out = r.integer(layer, "out", path);
+    if (in != sizes[l] || out != sizes[l + 1]) {
+      r.fail(path, "is " + std::to_string(in) + " -> " + std::to_string(out) + ", expected " +
+                       std::to_string(sizes[l]) + " -> " + std::to_string(sizes[l + 1]));
+    }
+    const Json& weight = r.get(layer, "weight", path);
+    if (!weight.is_array() || weight.size() != static_cast<std::size_t>(out)) {
+      r.fail(path + ".weight", "must hold " + std::to_string(out) + " rows");
+    }
+    auto& target = m.network.layer(static_cast<int>(l));
+    for (int row = 0; row < out; ++row) {
+      const Json& w = weight[row];
+      const std::string wp = path + ".weight[" + std::to_string(row) + "]";
+      if (!w.is_array() || w.size() != static_cast<std::size_t>(in)) {
+        r.fail(wp, "must hold " + std::to_string(in) + " numbers");
+      }
+      for (int c = 0; c < in; ++c) target.weight(row, c) = r.as_number(w[c], wp);
+    }
+    const std::vector<double> bias = r.numbers(layer, "bias", path, static_cast<std::size_t>(out));
+    for (int row = 0; row < out; ++row) target.bias(row) = bias[row];
+  }
+
+  const Json& training = r.object(j, "training", "");
+  TrainingSummary& t = m.training;
+  t.epochs = r.integer(training, "epochs", "training");
+  t.best_epoch = r.integer(training, "best_epoch", "training");
+  t.heldout_ade = r.number(training, "heldout_ade", "training");
+  t.heldout_fde = r.number(training, "heldout_fde", "training");
+  t.heldout_baseline_ade = r.number(training, "heldout_baseline_ade", "training");
+  t.heldout_oracle_ade = r.number(training, "heldout_oracle_ade", "training");
+  t.train_samples = r.integer(training, "train_samples", "training");
+  t.heldout_samples = r.integer(training, "heldout_samples", "training");
+  const Json& history = r.get(training, "history", "training");
+  if (!history.is_array()) r.fail("training.history", "must be a list");
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    const std::string path = "training.history[" + std::to_string(i) + "]";
+    const Json& e = history[i];
+    EpochRecord rec;
+    rec.epoch = r.integer(e, "epoch", path);
+    rec.loss = r.number(e, "loss", path);
+    rec.terms.smooth_l1 = r.number(e, "smooth_l1", path);
+    rec.terms.cross_entropy = r.number(e, "cross_entropy", path);
+    rec.terms.baseline_retention = r.number(e, "baseline_retention", path);
+    rec.terms.guard = r.number(e, "guard", path);
+    rec.heldout_ade = r.number(e, "heldout_ade", path);
+    rec.heldout_fde = r.number(e, "heldout_fde", path);
+    t.history.push_back(rec);
+  }
+  if (t.best_epoch < 1 || t.best_epoch > t.epochs) r.fail("training.best_epoch", "must be between 1 and epochs");
+  return m;
+}
+
+void save_checkpoint(const std::string& path, const FusionModel& model) {
+  write_text_file_atomic(path, checkpoint_to_text(model));
+}
+
+FusionModel load_checkpoint(const std::string& path) {
+  return checkpoint_from_text(read_text_file(path), path);
+}
+
+}  // namespace trajfuse

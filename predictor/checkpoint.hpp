@@ -1,0 +1,40 @@
+#pragma once
+// The fusion checkpoint: one JSON document (docs/checkpoint.md) holding the
+// format version, provenance, the resolved configs, the feature statistics,
+// every layer's shape and weights, and the training summary, followed by a
+// checksum of all the bytes before it. Reading validates everything: a
+// truncated, edited or inconsistent checkpoint is an InputError, never a model
+// that silently predicts something else.
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "predictor/fusion_model.hpp"
+
+namespace trajfuse {
+
+inline constexpr const char* kFusionCheckpointFormat = "trajfuse.fusion-checkpoint/1";
+
+// FNV-1a, 64 bit, as 16 lower-case hex digits: a corruption check (not a
+// cryptographic one) that any language computes in a few lines.
+std::uint64_t fnv1a64(std::string_view bytes);
+std::string fnv1a64_hex(std::string_view bytes);
+
+// Provenance of a model trained now: trajfuse version, git commit, build type,
+// the hash of the resolved configs, the seed, and `inputs` (caller's record of
+// the data, e.g. file hashes and sample counts).
+nlohmann::ordered_json fusion_provenance(const PredictorConfig& predictor, const FusionConfig& fusion,
+                                         const nlohmann::ordered_json& inputs);
+
+// The resolved configs as stored under "config" (and hashed in provenance).
+nlohmann::ordered_json fusion_configs_to_json(const PredictorConfig& predictor, const FusionConfig& fusion);
+
+// Serialised text, deterministic: same model -> same bytes. Ends with '\n'.
+std::string checkpoint_to_text(const FusionModel& model);
+// `name` (usually the file path) prefixes every error.
+FusionModel checkpoint_from_text(const std::string& text, const std::string& name);
+
+void save_checkpoint(const std::string& path, const FusionModel& model);  // atomic
+FusionModel load_checkpoint(const std::string& path);
+
+}  // namespace trajfuse

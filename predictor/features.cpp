@@ -1,0 +1,107 @@
+#include "predictor/features.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "predictor/errors.hpp"
+
+namespace trajfuse {
+
+std::string feature_frame_name(FeatureFrame frame) {
+  return frame == FeatureFrame::kHeading ? "heading" : "translate";
+}
+
+FeatureFrame feature_frame_from_name(const std::string& name) {
+  if (name == "heading") return FeatureFrame::kHeading;
+  if (name == "translate") return FeatureFrame::kTranslate;
+  throw InputError("unknown feature frame '" + name + "' (expected heading or translate)");
+}
+
+FrameTransform make_feature_frame(FeatureFrame frame, const Point2& now, double heading) {
+  FrameTransform t;
+  t.origin = now;
+  if (frame == FeatureFrame::kHeading) {
+    t.cos_theta = std::cos(heading);
+    t.sin_theta = std::sin(heading);
+  }
+  return t;
+}
+
+FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame)
+    : generator_(predictor), frame_(frame) {
+  layout_.horizon = predictor.horizon;
+  layout_.modes = kNumModes;
+}
+
+void FeatureBuilder::build(HistoryView history, const Trajectory& baseline, FusionInputs& in,
+                           std::span<double> features) const {
+  const int horizon = layout_.horizon;
+  validate_history(history, generator_.config().history);
+  if (baseline.rows() != horizon) {
+    throw InputError("baseline has " + std::to_string(baseline.rows()) + " points, expected " +
+                     std::to_string(horizon));
+  }
+  generator_.generate(history, in.ekf);
+  // Section 6: origin q_now, +x along x_hat.theta.
+  in.frame = make_feature_frame(frame_, history.back(), in.ekf.state[UnicycleModel::THETA]);
+  in.world[0] = baseline;
+  for (int k = 0; k < kNumModes; ++k) in.world[k + 1] = in.ekf.candidates[k];
+  for (int k = 0; k < kNumFusionCandidates; ++k) {
+    in.local[k].resize(horizon, 2);
+    for (int t = 0; t < horizon; ++t) {
+      in.local[k].row(t) = in.frame.to_local(in.world[k].row(t).transpose()).transpose();
+    }
+  }
+  assemble_features(layout_, in.local, in.ekf.mode_probs, in.ekf.motion_summary, features);
+}
+
+void assemble_features(const FeatureLayout& layout,
+                       const std::array<Trajectory, kNumFusionCandidates>& local,
+                       const std::array<double, kNumModes>& mode_probs,
+                       const std::array<double, kMotionSummarySize>& motion_summary,
+                       std::span<double> phi) {
+  const int n = layout.trajectory_size();
+  const double* c0 = local[0].data();  // row-major: x_1, y_1, ..., x_T, y_T
+  for (int j = 0; j < n; ++j) phi[layout.baseline_offset() + j] = c0[j];
+  for (int k = 1; k <= layout.modes; ++k) {
+    const double* ck = local[k].data();
+    for (int j = 0; j < n; ++j) phi[layout.delta_offset(k) + j] = ck[j] - c0[j];
+  }
+  // C_bar = sum_k pi_k C_k over the EKF modes, then minus C_0.
+  for (int j = 0; j < n; ++j) {
+    double bar = 0.0;
+    for (int k = 1; k <= layout.modes; ++k) bar += mode_probs[k - 1] * local[k].data()[j];
+    phi[layout.mean_delta_offset() + j] = bar - c0[j];
+  }
+  int best = 0;  // argmax pi, first on ties
+  for (int k = 0; k < layout.modes; ++k) {
+    phi[layout.probs_offset() + k] = mode_probs[k];
+    if (mode_probs[k] > mode_probs[best]) best = k;
+  }
+  for (int k = 0; k < layout.modes; ++k) phi[layout.onehot_offset() + k] = k == best ? 1.0 : 0.0;
+  for (int i = 0; i < kMotionSummarySize; ++i) phi[layout.summary_offset() + i] = motion_summary[i];
+}
+
+FeatureStats FeatureStats::compute(const Eigen::MatrixXd& features, double std_floor) {
+  if (features.cols() < 1) throw InputError("feature statistics need at least one training sample");
+  FeatureStats s;
+  const Eigen::Index rows = features.rows(), cols = features.cols();
+  s.mean.assign(rows, 0.0);
+  s.std.assign(rows, 0.0);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    double sum = 0.0;
+    for (Eigen::Index c = 0; c < cols; ++c) sum += features(r, c);
+    const double mean = sum / static_cast<double>(cols);
+    double sq = 0.0;
+    for (Eigen::Index c = 0; c < cols; ++c) sq += (features(r, c) - mean) * (features(r, c) - mean);
+    s.mean[r] = mean;
+    s.std[r] = std::max(std::sqrt(sq / static_cast<double>(cols)), std_floor);
+  }
+  return s;
+}
+
+void FeatureStats::standardize(std::span<double> x) const {
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = (x[i] - mean[i]) / std[i];
+}
+
+}  // namespace trajfuse

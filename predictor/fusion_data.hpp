@@ -1,0 +1,44 @@
+#pragma once
+// Training and held-out sets for the fusion network: samples joined with their
+// baseline predictions by id, pushed once through the feature builder
+// (method.md sections 5 and 6), with the per-sample constants of the
+// objective (section 8) precomputed. Training then never touches JSON again.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "predictor/features.hpp"
+#include "predictor/sample.hpp"
+
+namespace trajfuse {
+
+// C_0 for each sample: the most probable mode of the prediction with the
+// sample's id. Throws InputError naming both files and the first few ids when
+// a sample has no prediction, an id appears twice in either file.
+std::vector<const Trajectory*> match_baselines(const std::vector<Sample>& samples,
+                                               const std::string& samples_name,
+                                               const std::vector<Prediction>& predictions,
+                                               const std::string& predictions_name);
+
+// Throws InputError when the two sets share a sample id (a held-out sample
+// that is also trained on would make checkpoint selection meaningless).
+void check_disjoint(const std::vector<Sample>& a, const std::string& a_name,
+                    const std::vector<Sample>& b, const std::string& b_name);
+
+// One column per sample, everything in the feature frame.
+struct FusionDataset {
+  FeatureLayout layout;
+  Eigen::MatrixXd features;    // phi, unstandardised: layout.length() x N
+  Eigen::MatrixXd candidates;  // C_0..C_M stacked, each 2T numbers: (M+1) 2T x N
+  Eigen::MatrixXd targets;     // Y: 2T x N
+  std::vector<double> baseline_loss;  // b_i, mean SmoothL1 of C_0
+  std::vector<int> oracle;            // k*_i
+  int size() const { return static_cast<int>(targets.cols()); }
+};
+
+// `name` (the samples file) prefixes errors, which also name the sample id.
+FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vector<Sample>& samples,
+                                   const std::vector<const Trajectory*>& baselines,
+                                   double smooth_l1_beta, const std::string& name);
+
+}  // namespace trajfuse

@@ -1,0 +1,48 @@
+#pragma once
+// A trained fusion model: everything the forward pass needs (the predictor
+// config that made the candidates, the fusion config, the feature statistics,
+// the network) plus the training summary and provenance that the checkpoint
+// records (docs/checkpoint.md).
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "predictor/dense_network.hpp"
+#include "predictor/features.hpp"
+#include "predictor/fusion_config.hpp"
+#include "predictor/fusion_objective.hpp"
+#include "predictor/predictor_config.hpp"
+
+namespace trajfuse {
+
+struct EpochRecord {
+  int epoch = 0;            // 1-based
+  ObjectiveTerms terms;     // means over the epoch's training samples
+  double loss = 0.0;        // terms.total(objective)
+  double heldout_ade = 0.0; // m, fused output on the held-out set
+  double heldout_fde = 0.0;
+};
+
+struct TrainingSummary {
+  int epochs = 0;
+  int best_epoch = 0;        // the epoch kept: lowest held-out ADE
+  double heldout_ade = 0.0;  // of the kept network, recomputed in double precision
+  double heldout_fde = 0.0;
+  double heldout_baseline_ade = 0.0;  // C_0 alone, for comparison
+  double heldout_oracle_ade = 0.0;    // best of C_0..C_M per sample
+  int train_samples = 0;
+  int heldout_samples = 0;
+  std::vector<EpochRecord> history;
+};
+
+struct FusionModel {
+  PredictorConfig predictor;
+  FusionConfig fusion;
+  FeatureStats stats;
+  DenseNetwork<double> network;  // phi (standardised) -> M+1 logits
+  TrainingSummary training;
+  nlohmann::ordered_json provenance = nlohmann::ordered_json::object();
+
+  FeatureLayout layout() const { return FeatureLayout{predictor.horizon, kNumModes}; }
+};
+
+}  // namespace trajfuse

@@ -1,0 +1,79 @@
+#include "predictor/fusion_pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "predictor/errors.hpp"
+
+namespace trajfuse {
+
+namespace {
+// Agents per network call in fuse_batch; keeps Eigen's packing buffers on the stack.
+constexpr int kBatchBlock = 32;
+}  // namespace
+
+FusionPipeline::FusionPipeline(FusionModel model)
+    : model_(std::move(model)), builder_(model_.predictor, model_.fusion.frame) {
+  const int length = builder_.layout().length();
+  if (model_.network.input_size() != length || model_.network.output_size() != kNumFusionCandidates ||
+      model_.stats.size() != length) {
+    throw InputError("fusion model does not match its feature layout (" + std::to_string(length) +
+                     " features, " + std::to_string(kNumFusionCandidates) + " candidates)");
+  }
+  features_.setZero(length, 1);
+  model_.network.forward(features_, workspace_);  // sizes the workspace once
+  batch_inputs_.resize(kBatchBlock);
+  batch_features_.setZero(length, kBatchBlock);
+}
+
+void FusionPipeline::finish(const FusionInputs& inputs, const double* logits, FusionResult& out) const {
+  // w = softmax(l), shifted by max(l).
+  double m = logits[0];
+  for (int k = 1; k < kNumFusionCandidates; ++k) m = std::max(m, logits[k]);
+  double total = 0.0;
+  for (int k = 0; k < kNumFusionCandidates; ++k) {
+    out.weights[k] = std::exp(logits[k] - m);
+    total += out.weights[k];
+  }
+  for (double& w : out.weights) w /= total;
+  const int horizon = builder_.layout().horizon;
+  out.fused.setZero(horizon, 2);
+  for (int k = 0; k < kNumFusionCandidates; ++k) out.fused += out.weights[k] * inputs.world[k];
+}
+
+void FusionPipeline::fuse(HistoryView history, const Trajectory& baseline, FusionResult& out) {
+  const auto length = static_cast<std::size_t>(features_.rows());
+  std::span<double> phi(features_.data(), length);
+  builder_.build(history, baseline, inputs_, phi);
+  model_.stats.standardize(phi);
+  const auto& logits = model_.network.forward(features_, workspace_);
+  finish(inputs_, logits.data(), out);
+}
+
+FusionResult FusionPipeline::fuse(HistoryView history, const Trajectory& baseline) {
+  FusionResult out;
+  fuse(history, baseline, out);
+  return out;
+}
+
+void FusionPipeline::fuse_batch(std::span<const HistoryView> histories,
+                                std::span<const Trajectory* const> baselines,
+                                std::span<FusionResult> out) {
+  if (histories.size() != baselines.size() || histories.size() != out.size()) {
+    throw InputError("fuse_batch: histories, baselines and outputs differ in count");
+  }
+  const auto length = static_cast<std::size_t>(batch_features_.rows());
+  const std::size_t total = histories.size();
+  for (std::size_t begin = 0; begin < total; begin += kBatchBlock) {
+    const auto n = static_cast<Eigen::Index>(std::min<std::size_t>(kBatchBlock, total - begin));
+    for (Eigen::Index j = 0; j < n; ++j) {
+      std::span<double> phi(batch_features_.col(j).data(), length);
+      builder_.build(histories[begin + j], *baselines[begin + j], batch_inputs_[j], phi);
+      model_.stats.standardize(phi);
+    }
+    const auto& logits = model_.network.forward(batch_features_.leftCols(n), batch_workspace_);
+    for (Eigen::Index j = 0; j < n; ++j) finish(batch_inputs_[j], logits.col(j).data(), out[begin + j]);
+  }
+}
+
+}  // namespace trajfuse

@@ -1,0 +1,58 @@
+#pragma once
+// The fusion predictor as one object (method.md sections 2 to 7):
+// history + baseline C_0 -> EKF candidates C_1..C_M -> features phi ->
+// standardised -> MLP -> w = softmax(logits) -> fused = sum_k w_k C_k.
+// Shared by `trajfuse fuse`, evaluation and the closed loop. Inputs and
+// outputs are in the world frame; the fused trajectory is the convex
+// combination of the world-frame candidates (the feature frame is a rigid
+// motion, so this equals mapping the feature-frame combination back).
+#include <array>
+#include <span>
+#include <vector>
+
+#include "predictor/dense_network.hpp"
+#include "predictor/features.hpp"
+#include "predictor/fusion_model.hpp"
+
+namespace trajfuse {
+
+struct FusionResult {
+  std::array<double, kNumFusionCandidates> weights{};  // w_0 (baseline), w_1..w_M (EKF modes)
+  Trajectory fused;                                    // world frame, T points
+};
+
+// Not thread-safe (it owns its scratch buffers): use one pipeline per thread.
+class FusionPipeline {
+ public:
+  explicit FusionPipeline(FusionModel model);
+
+  // One agent. history: config history points, baseline: horizon points.
+  // Throws InputError on bad input. Allocation-free after construction.
+  void fuse(HistoryView history, const Trajectory& baseline, FusionResult& out);
+  FusionResult fuse(HistoryView history, const Trajectory& baseline);
+
+  // Many agents: the network runs on blocks of columns (matrix-matrix
+  // products). Same numbers as fuse() up to floating-point summation order.
+  void fuse_batch(std::span<const HistoryView> histories, std::span<const Trajectory* const> baselines,
+                  std::span<FusionResult> out);
+
+  // The candidates, EKF state and frame of the last single-agent fuse() call.
+  const FusionInputs& last_inputs() const { return inputs_; }
+  const FusionModel& model() const { return model_; }
+  const FeatureBuilder& feature_builder() const { return builder_; }
+
+ private:
+  void finish(const FusionInputs& inputs, const double* logits, FusionResult& out) const;
+
+  FusionModel model_;
+  FeatureBuilder builder_;
+  // Scratch, sized once.
+  FusionInputs inputs_;
+  BatchMatrix<double> features_;
+  DenseWorkspace<double> workspace_;
+  std::vector<FusionInputs> batch_inputs_;
+  BatchMatrix<double> batch_features_;
+  DenseWorkspace<double> batch_workspace_;
+};
+
+}  // namespace trajfuse

@@ -1,0 +1,85 @@
+// FusionPipeline::fuse allocates nothing after construction (issue 4:
+// "allocation-free in inference"). Heap allocations are counted by
+// interposing malloc/calloc/realloc for this test executable; the counter
+// only runs while a test arms it on its own thread, and every call is passed
+// on to glibc unchanged. Not built under AddressSanitizer, which owns malloc.
+#include <gtest/gtest.h>
+
+#include <cstddef>
+
+#include "predictor/fusion_pipeline.hpp"
+#include "tests/predictor/test_fusion_fixture.hpp"
+
+#if !defined(__SANITIZE_ADDRESS__)
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+}
+
+namespace {
+thread_local bool g_counting = false;
+thread_local long g_allocations = 0;
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_realloc(p, size);
+}
+}
+#endif
+
+namespace trajfuse {
+namespace {
+
+#if !defined(__SANITIZE_ADDRESS__)
+struct CountAllocations {
+  CountAllocations() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~CountAllocations() { g_counting = false; }
+  long count() const { return g_allocations; }
+};
+
+TEST(FusionAllocation, CounterSeesAHeapAllocation) {
+  long seen = 0;
+  {
+    CountAllocations counter;
+    Eigen::MatrixXd m(40, 40);  // Eigen's dynamic storage comes from malloc
+    m.setZero();
+    seen = counter.count();
+  }
+  EXPECT_GE(seen, 1);
+}
+
+TEST(FusionAllocation, SingleAgentFuseDoesNotAllocate) {
+  FusionPipeline pipeline(test::small_trained_model());
+  const test::SyntheticSet set = test::make_synthetic_set("a", 20, 9);
+  FusionResult out;
+  pipeline.fuse(set.samples[0].history, set.baselines[0].most_probable(), out);  // warm up
+  long seen = 0;
+  {
+    CountAllocations counter;
+    for (std::size_t i = 0; i < set.samples.size(); ++i) {
+      pipeline.fuse(set.samples[i].history, set.baselines[i].most_probable(), out);
+    }
+    seen = counter.count();
+  }
+  EXPECT_EQ(seen, 0);
+}
+#else
+TEST(FusionAllocation, SkippedUnderAddressSanitizer) { GTEST_SKIP() << "ASan owns malloc"; }
+#endif
+
+}  // namespace
+}  // namespace trajfuse

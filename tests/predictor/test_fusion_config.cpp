@@ -1,0 +1,64 @@
+// configs/fusion.yaml states the defaults defined in FusionConfig; bad keys and values are errors.
+#include <gtest/gtest.h>
+
+#include "predictor/errors.hpp"
+#include "predictor/fusion_config.hpp"
+#include "predictor/json_io.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace trajfuse {
+namespace {
+
+TEST(FusionConfig, ShippedFileEqualsTheDefaultsInCode) {
+  const FusionConfig file = load_fusion_config(test::source_dir() + "/configs/fusion.yaml");
+  EXPECT_EQ(dump_json(fusion_config_to_json(file)), dump_json(fusion_config_to_json(FusionConfig{})));
+}
+
+TEST(FusionConfig, DefaultsAreThoseOfMethodSections7And8) {
+  const FusionConfig c;
+  EXPECT_EQ(c.hidden, (std::vector<int>{128, 128}));
+  EXPECT_EQ(c.objective.l_ce, 0.1);
+  EXPECT_EQ(c.objective.l_base, 0.05);
+  EXPECT_EQ(c.objective.l_guard, 1.0);
+  EXPECT_EQ(c.objective.guard_margin, 0.05);
+  EXPECT_EQ(c.objective.smooth_l1_beta, 1.0);
+  EXPECT_EQ(c.adam.learning_rate, 1e-3);
+  EXPECT_EQ(c.adam.beta1, 0.9);
+  EXPECT_EQ(c.adam.beta2, 0.999);
+  EXPECT_EQ(c.adam.eps, 1e-8);
+  EXPECT_EQ(c.batch_size, 512);
+  EXPECT_EQ(c.epochs, 40);
+  EXPECT_EQ(c.seed, 0);
+  EXPECT_EQ(c.std_floor, 1e-6);
+  EXPECT_EQ(c.frame, FeatureFrame::kHeading);
+}
+
+TEST(FusionConfig, ResolvedJsonReadsBackAsTheSameConfig) {
+  FusionConfig c;
+  c.frame = FeatureFrame::kTranslate;
+  c.hidden = {7, 3, 5};
+  c.objective.guard_margin = 0.125;
+  c.threads = 1;
+  const std::string text = dump_json(fusion_config_to_json(c));
+  EXPECT_EQ(dump_json(fusion_config_to_json(fusion_config_from_yaml(text, "x"))), text);
+}
+
+TEST(FusionConfig, UnknownKeyNamesFileLineAndPath) {
+  try {
+    fusion_config_from_yaml("objective:\n  l_ce: 0.1\n  l_cee: 0.2\n", "f.yaml");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "f.yaml:3: unknown key 'objective.l_cee'");
+  }
+}
+
+TEST(FusionConfig, InvalidValuesAreRejected) {
+  EXPECT_THROW(fusion_config_from_yaml("features:\n  frame: ego\n", "f"), InputError);
+  EXPECT_THROW(fusion_config_from_yaml("network:\n  hidden: []\n", "f"), InputError);
+  EXPECT_THROW(fusion_config_from_yaml("training:\n  batch_size: 0\n", "f"), InputError);
+  EXPECT_THROW(fusion_config_from_yaml("training:\n  adam:\n    beta1: 1.0\n", "f"), InputError);
+  EXPECT_THROW(fusion_config_from_yaml("objective:\n  l_ce: -1\n", "f"), InputError);
+}
+
+}  // namespace
+}  // namespace trajfuse

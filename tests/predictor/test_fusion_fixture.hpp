@@ -1,0 +1,35 @@
+#pragma once
+// A small trained fusion model shared by the checkpoint, pipeline and CLI tests.
+#include "predictor/fusion_data.hpp"
+#include "predictor/fusion_training.hpp"
+#include "tests/predictor/test_fusion_synthetic.hpp"
+
+namespace trajfuse::test {
+
+inline FusionDataset synthetic_dataset(const SyntheticSet& set, const FeatureBuilder& builder, double beta) {
+  std::vector<const Trajectory*> baselines;
+  for (const auto& p : set.baselines) baselines.push_back(&p.most_probable());
+  return build_fusion_dataset(builder, set.samples, baselines, beta, "synthetic");
+}
+
+inline FusionConfig small_fusion_config() {
+  FusionConfig c;
+  c.hidden = {16, 8};
+  c.epochs = 3;
+  c.batch_size = 64;
+  return c;
+}
+
+inline FusionModel small_trained_model(FeatureFrame frame = FeatureFrame::kHeading) {
+  FusionConfig c = small_fusion_config();
+  c.frame = frame;
+  const PredictorConfig p;
+  const FeatureBuilder builder(p, c.frame);
+  const double beta = c.objective.smooth_l1_beta;
+  FusionModel m = train_fusion(p, c, synthetic_dataset(make_synthetic_set("t", 300, 21), builder, beta),
+                               synthetic_dataset(make_synthetic_set("h", 100, 22), builder, beta));
+  m.provenance = {{"note", "test"}};
+  return m;
+}
+
+}  // namespace trajfuse::test

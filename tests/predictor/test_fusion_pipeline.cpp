@@ -1,0 +1,145 @@
+// The fusion pipeline: convex output, batch = single, and agreement with the
+// training-time evaluation of the same network.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "predictor/errors.hpp"
+#include "predictor/fusion_pipeline.hpp"
+#include "tests/predictor/test_fusion_fixture.hpp"
+
+namespace trajfuse {
+namespace {
+
+double cross(const Point2& o, const Point2& a, const Point2& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Andrew's monotone chain, counter-clockwise, collinear points dropped.
+std::vector<Point2> convex_hull(std::vector<Point2> p) {
+  std::sort(p.begin(), p.end(), [](const Point2& a, const Point2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  std::vector<Point2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+bool inside_hull(const std::vector<Point2>& hull, const Point2& q, double tol) {
+  if (hull.size() < 3) {  // degenerate: on the segment between the extremes
+    const Point2 a = hull.front(), b = hull.back();
+    const double len = (b - a).norm();
+    return len == 0 ? (q - a).norm() <= tol : std::abs(cross(a, b, q)) / len <= tol;
+  }
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Point2& a = hull[i];
+    const Point2& b = hull[(i + 1) % hull.size()];
+    if (cross(a, b, q) / (b - a).norm() < -tol) return false;
+  }
+  return true;
+}
+
+struct Fixture {
+  FusionModel model = test::small_trained_model();
+  test::SyntheticSet set = test::make_synthetic_set("p", 60, 33);
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+TEST(FusionPipeline, WeightsArePositiveAndSumToOne) {
+  FusionPipeline pipeline(fixture().model);
+  for (std::size_t i = 0; i < fixture().set.samples.size(); ++i) {
+    const FusionResult r = pipeline.fuse(fixture().set.samples[i].history, fixture().set.baselines[i].most_probable());
+    double sum = 0;
+    for (double w : r.weights) {
+      EXPECT_GT(w, 0.0);
+      sum += w;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+  }
+}
+
+TEST(FusionPipeline, FusedPointLiesInTheCandidatesConvexHullAtEveryStep) {
+  FusionPipeline pipeline(fixture().model);
+  for (std::size_t i = 0; i < fixture().set.samples.size(); ++i) {
+    const FusionResult r = pipeline.fuse(fixture().set.samples[i].history, fixture().set.baselines[i].most_probable());
+    const FusionInputs& in = pipeline.last_inputs();
+    for (int t = 0; t < 6; ++t) {
+      std::vector<Point2> points;
+      for (const auto& c : in.world) points.push_back(c.row(t).transpose());
+      EXPECT_TRUE(inside_hull(convex_hull(points), r.fused.row(t).transpose(), 1e-9))
+          << "sample " << i << " step " << t;
+    }
+  }
+}
+
+TEST(FusionPipeline, BaselineInTheInputsIsTheGivenC0AndCandidatesAreTheEkfOnes) {
+  FusionPipeline pipeline(fixture().model);
+  const Sample& s = fixture().set.samples[3];
+  const Trajectory& c0 = fixture().set.baselines[3].most_probable();
+  pipeline.fuse(s.history, c0);
+  EXPECT_EQ(pipeline.last_inputs().world[0], c0);
+  const CandidateSet ekf = CandidateGenerator(PredictorConfig{}).generate(s.history);
+  for (int k = 0; k < kNumModes; ++k) EXPECT_EQ(pipeline.last_inputs().world[k + 1], ekf.candidates[k]);
+}
+
+TEST(FusionPipeline, BatchFormAgreesWithSingleAgentForm) {
+  FusionPipeline single(fixture().model), batch(fixture().model);
+  const auto& samples = fixture().set.samples;
+  std::vector<HistoryView> histories;
+  std::vector<const Trajectory*> baselines;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    histories.emplace_back(samples[i].history);
+    baselines.push_back(&fixture().set.baselines[i].most_probable());
+  }
+  std::vector<FusionResult> out(samples.size());
+  batch.fuse_batch(histories, baselines, out);  // 60 agents: one full block of 32 and a partial one
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const FusionResult r = single.fuse(histories[i], *baselines[i]);
+    for (int k = 0; k < kNumFusionCandidates; ++k) EXPECT_NEAR(out[i].weights[k], r.weights[k], 1e-12);
+    EXPECT_NEAR((out[i].fused - r.fused).cwiseAbs().maxCoeff(), 0.0, 1e-9);
+  }
+}
+
+TEST(FusionPipeline, HeldOutAdeEqualsTheTrainingSummary) {
+  // train_fusion recomputes the kept network's held-out ADE in the feature
+  // frame; the pipeline works in the world frame on the raw samples.
+  const test::SyntheticSet held = test::make_synthetic_set("h", 100, 22);
+  FusionPipeline pipeline(fixture().model);
+  double ade = 0;
+  for (std::size_t i = 0; i < held.samples.size(); ++i) {
+    const FusionResult r = pipeline.fuse(held.samples[i].history, held.baselines[i].most_probable());
+    for (int t = 0; t < 6; ++t) ade += (r.fused.row(t).transpose() - held.samples[i].future[t]).norm() / 6.0;
+  }
+  EXPECT_NEAR(ade / 100.0, fixture().model.training.heldout_ade, 1e-9);
+}
+
+TEST(FusionPipeline, TranslateFrameModelAlsoGivesConvexOutput) {
+  FusionPipeline pipeline(test::small_trained_model(FeatureFrame::kTranslate));
+  const FusionResult r = pipeline.fuse(fixture().set.samples[0].history, fixture().set.baselines[0].most_probable());
+  double sum = 0;
+  for (double w : r.weights) sum += w;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+}
+
+TEST(FusionPipeline, RejectsHistoryOfWrongLength) {
+  FusionPipeline pipeline(fixture().model);
+  std::vector<Point2> h(fixture().set.samples[0].history.begin(), fixture().set.samples[0].history.end() - 1);
+  EXPECT_THROW(pipeline.fuse(h, fixture().set.baselines[0].most_probable()), InputError);
+}
+
+}  // namespace
+}  // namespace trajfuse
