@@ -11,70 +11,8 @@ namespace trajfuse {
 
 namespace {
 
-// The member that closes every checkpoint; the checksum covers the bytes before it.
-constexpr std::string_view kChecksumKey = ",\"checksum\":\"";
-
 using Json = nlohmann::ordered_json;
-
-// Strict field access with the key path in every message.
-class Reader {
- public:
-  explicit Reader(std::string name) : name_(std::move(name)) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw InputError(name_ + ": field '" + path + "' " + what);
-  }
-  const Json& get(const Json& j, const std::string& key, const std::string& path) const {
-    if (!j.is_object()) fail(path, "must be an object");
-    auto it = j.find(key);
-    if (it == j.end()) fail(join(path, key), "is missing");
-    return *it;
-  }
-  const Json& object(const Json& j, const std::string& key, const std::string& path) const {
-    const Json& v = get(j, key, path);
-    if (!v.is_object()) fail(join(path, key), "must be an object");
-    return v;
-  }
-  double number(const Json& j, const std::string& key, const std::string& path) const {
-    return as_number(get(j, key, path), join(path, key));
-  }
-  double as_number(const Json& v, const std::string& path) const {
-    if (!v.is_number()) fail(path, "must be a number");
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) fail(path, "must be finite");
-    return x;
-  }
-  int integer(const Json& j, const std::string& key, const std::string& path) const {
-    const Json& v = get(j, key, path);
-    if (!v.is_number_integer()) fail(join(path, key), "must be a whole number");
-    return v.get<int>();
-  }
-  std::string string(const Json& j, const std::string& key, const std::string& path) const {
-    const Json& v = get(j, key, path);
-    if (!v.is_string()) fail(join(path, key), "must be a string");
-    return v.get<std::string>();
-  }
-  std::vector<double> numbers(const Json& j, const std::string& key, const std::string& path,
-                              std::size_t expected) const {
-    const Json& v = get(j, key, path);
-    const std::string p = join(path, key);
-    if (!v.is_array()) fail(p, "must be a list of numbers");
-    if (v.size() != expected) {
-      fail(p, "has " + std::to_string(v.size()) + " numbers, expected " + std::to_string(expected));
-    }
-    std::vector<double> out;
-    out.reserve(expected);
-    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(as_number(v[i], p + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-  const std::string& name() const { return name_; }
-
- private:
-  std::string name_;
-};
+using Reader = JsonFieldReader;
 
 std::vector<std::string> candidate_names() {
   std::vector<std::string> names = {"baseline"};
@@ -98,24 +36,9 @@ nlohmann::ordered_json layout_to_json(const FeatureLayout& l) {
   return blocks;
 }
 
-std::string format_hex(std::uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 }  // namespace
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
-std::string fnv1a64_hex(std::string_view bytes) { return format_hex(fnv1a64(bytes)); }
 
 nlohmann::ordered_json fusion_configs_to_json(const PredictorConfig& predictor, const FusionConfig& fusion) {
   nlohmann::ordered_json j;
@@ -157,21 +80,7 @@ std::string checkpoint_to_text(const FusionModel& m) {
   network["hidden_activation"] = "relu";
   network["output"] = "softmax";
   network["candidates"] = candidate_names();
-  nlohmann::ordered_json layers = nlohmann::ordered_json::array();
-  for (int l = 0; l < m.network.num_layers(); ++l) {
-    const auto& layer = m.network.layer(l);
-    nlohmann::ordered_json weight = nlohmann::ordered_json::array();
-    for (Eigen::Index r = 0; r < layer.weight.rows(); ++r) {
-      nlohmann::ordered_json row = nlohmann::ordered_json::array();
-      for (Eigen::Index c = 0; c < layer.weight.cols(); ++c) row.push_back(layer.weight(r, c));
-      weight.push_back(std::move(row));
-    }
-    nlohmann::ordered_json bias = nlohmann::ordered_json::array();
-    for (Eigen::Index r = 0; r < layer.bias.size(); ++r) bias.push_back(layer.bias(r));
-    layers.push_back({{"in", layer.weight.cols()}, {"out", layer.weight.rows()},
-                      {"weight", std::move(weight)}, {"bias", std::move(bias)}});
-  }
-  network["layers"] = std::move(layers);
+  network["layers"] = dense_layers_to_json(m.network);
   j["network"] = std::move(network);
 
   const TrainingSummary& t = m.training;
@@ -198,38 +107,12 @@ std::string checkpoint_to_text(const FusionModel& m) {
   training["history"] = std::move(history);
   j["training"] = std::move(training);
 
-  std::string body = dump_json(j);
-  body.pop_back();  // the closing '}' of the object: the checksum member goes last
-  body += kChecksumKey;
-  const std::string covered = body.substr(0, body.size() - kChecksumKey.size());
-  return body + "fnv1a64:" + fnv1a64_hex(covered) + "\"}\n";
+  return seal_with_checksum(j);
 }
 
 FusionModel checkpoint_from_text(const std::string& text, const std::string& name) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw InputError(name + ": not a complete JSON document (truncated or corrupted checkpoint?): " +
-                     e.what());
-  }
+  const Json j = open_sealed(text, name, kFusionCheckpointFormat);
   Reader r(name);
-  if (!j.is_object()) throw InputError(name + ": a checkpoint must be a JSON object");
-  const std::string format = r.string(j, "format", "");
-  if (format != kFusionCheckpointFormat) {
-    throw InputError(name + ": field 'format' is '" + format + "', this build reads '" +
-                     kFusionCheckpointFormat + "'");
-  }
-  // Checksum: over the bytes before the final ,"checksum":" member.
-  const std::string stored = r.string(j, "checksum", "");
-  const std::size_t at = text.rfind(kChecksumKey);
-  if (at == std::string::npos) r.fail("checksum", "must be the last member of the document");
-  const std::string expected = "fnv1a64:" + fnv1a64_hex(std::string_view(text).substr(0, at));
-  if (stored != expected) {
-    throw InputError(name + ": checksum mismatch (stored " + stored + ", content hashes to " +
-                     expected + "): the checkpoint was edited or corrupted");
-  }
-
   FusionModel m;
   m.provenance = r.object(j, "provenance", "");
   const Json& config = r.object(j, "config", "");
@@ -269,35 +152,7 @@ FusionModel checkpoint_from_text(const std::string& text, const std::string& nam
   std::vector<int> sizes = {layout.length()};
   sizes.insert(sizes.end(), m.fusion.hidden.begin(), m.fusion.hidden.end());
   sizes.push_back(kNumFusionCandidates);
-  if (!layers.is_array() || layers.size() + 1 != sizes.size()) {
-    r.fail("network.layers", "must hold " + std::to_string(sizes.size() - 1) +
-                                 " layers (config.fusion.network.hidden plus the output layer)");
-  }
-  m.network = DenseNetwork<double>(sizes);
-  for (std::size_t l = 0; l < layers.size(); ++l) {
-    const std::string path = "network.layers[" + std::to_string(l) + "]";
-    const Json& layer = layers[l];
-    const int in = r.integer(layer, "in", path), out = r.integer(layer, "out", path);
-    if (in != sizes[l] || out != sizes[l + 1]) {
-      r.fail(path, "is " + std::to_string(in) + " -> " + std::to_string(out) + ", expected " +
-                       std::to_string(sizes[l]) + " -> " + std::to_string(sizes[l + 1]));
-    }
-    const Json& weight = r.get(layer, "weight", path);
-    if (!weight.is_array() || weight.size() != static_cast<std::size_t>(out)) {
-      r.fail(path + ".weight", "must hold " + std::to_string(out) + " rows");
-    }
-    auto& target = m.network.layer(static_cast<int>(l));
-    for (int row = 0; row < out; ++row) {
-      const Json& w = weight[row];
-      const std::string wp = path + ".weight[" + std::to_string(row) + "]";
-      if (!w.is_array() || w.size() != static_cast<std::size_t>(in)) {
-        r.fail(wp, "must hold " + std::to_string(in) + " numbers");
-      }
-      for (int c = 0; c < in; ++c) target.weight(row, c) = r.as_number(w[c], wp);
-    }
-    const std::vector<double> bias = r.numbers(layer, "bias", path, static_cast<std::size_t>(out));
-    for (int row = 0; row < out; ++row) target.bias(row) = bias[row];
-  }
+  m.network = dense_layers_from_json(layers, sizes, r, "network.layers");
 
   const Json& training = r.object(j, "training", "");
   TrainingSummary& t = m.training;

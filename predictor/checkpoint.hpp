@@ -9,16 +9,12 @@
 #include <string>
 #include <string_view>
 
+#include "predictor/checkpoint_io.hpp"
 #include "predictor/fusion_model.hpp"
 
 namespace trajfuse {
 
 inline constexpr const char* kFusionCheckpointFormat = "trajfuse.fusion-checkpoint/1";
-
-// FNV-1a, 64 bit, as 16 lower-case hex digits: a corruption check (not a
-// cryptographic one) that any language computes in a few lines.
-std::uint64_t fnv1a64(std::string_view bytes);
-std::string fnv1a64_hex(std::string_view bytes);
 
 // Provenance of a model trained now: trajfuse version, git commit, build type,
 // the hash of the resolved configs, the seed, and `inputs` (caller's record of

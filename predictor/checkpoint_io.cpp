@@ -1,8 +1,8 @@
 #include "predictor/checkpoint_io.hpp"
 
 #include <cmath>
+#include <cstdio>
 
-#include "predictor/checkpoint.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 
@@ -10,6 +10,21 @@ namespace trajfuse {
 
 namespace {
 constexpr std::string_view kChecksumMember = ",\"checksum\":\"";
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string fnv1a64_hex(std::string_view bytes) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(bytes)));
+  return buf;
 }
 
 void JsonFieldReader::fail(const std::string& path, const std::string& what) const {

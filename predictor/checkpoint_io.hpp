@@ -2,6 +2,7 @@
 // Pieces every checkpoint format shares: strict field reading with key paths
 // in messages, a trailing checksum that makes edits and truncation errors,
 // and dense-network layers as JSON (docs/checkpoint.md).
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -10,6 +11,11 @@
 #include "predictor/dense_network.hpp"
 
 namespace trajfuse {
+
+// FNV-1a, 64 bit, as 16 lower-case hex digits: a corruption check (not a
+// cryptographic one) that any language computes in a few lines.
+std::uint64_t fnv1a64(std::string_view bytes);
+std::string fnv1a64_hex(std::string_view bytes);
 
 // Strict access to a parsed document; every failure is an InputError of the
 // form "<name>: field '<path>' <what>".
