@@ -13,7 +13,7 @@ constexpr int kBatchBlock = 32;
 }  // namespace
 
 FusionPipeline::FusionPipeline(FusionModel model)
-    : model_(std::move(model)), builder_(model_.predictor, model_.fusion.frame) {
+    : model_(std::move(model)), builder_(model_.predictor, model_.fusion.frame), vector_forward_(model_.network) {
   const int length = builder_.layout().length();
   if (model_.network.input_size() != length || model_.network.output_size() != kNumFusionCandidates ||
       model_.stats.size() != length) {
@@ -46,8 +46,7 @@ void FusionPipeline::fuse(HistoryView history, const Trajectory& baseline, Fusio
   std::span<double> phi(features_.data(), length);
   builder_.build(history, baseline, inputs_, phi);
   model_.stats.standardize(phi);
-  const auto& logits = model_.network.forward(features_, workspace_);
-  finish(inputs_, logits.data(), out);
+  finish(inputs_, vector_forward_.forward(phi).data(), out);
 }
 
 FusionResult FusionPipeline::fuse(HistoryView history, const Trajectory& baseline) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "predictor/dense_network.hpp"
+#include "predictor/dense_vector_forward.hpp"
 #include "predictor/features.hpp"
 #include "predictor/fusion_model.hpp"
 
@@ -46,6 +47,7 @@ class FusionPipeline {
 
   FusionModel model_;
   FeatureBuilder builder_;
+  DenseVectorForward vector_forward_;  // the single-agent network pass
   // Scratch, sized once.
   FusionInputs inputs_;
   BatchMatrix<double> features_;
