@@ -15,6 +15,9 @@ option(TRAJFUSE_WERROR "Treat warnings as errors" ON)
 option(TRAJFUSE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TRAJFUSE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TRAJFUSE_WITH_SUMO "Build the SUMO harness (sim/), needs libsumo" ON)
+# Python bindings (python/): on by default where pybind11, Python 3 headers and numpy are installed.
+include(${CMAKE_CURRENT_SOURCE_DIR}/python/detect_python.cmake)
+option(TRAJFUSE_PYTHON "Build the trajfuse Python module (pybind11)" ${TRAJFUSE_PYTHON_AVAILABLE})
 
 # One place for the warning set, applied to every trajfuse target.
 add_library(trajfuse_warnings INTERFACE)
@@ -54,6 +57,26 @@ if(TRAJFUSE_WITH_SUMO)
   add_subdirectory(sim)
 endif()
 add_subdirectory(apps)
+if(TRAJFUSE_PYTHON)
+  add_subdirectory(python)
+endif()
+# `cmake --install` puts trajfuse_predictor, its headers (predictor/CMakeLists.txt) and
+# the package config in place: find_package(trajfuse) then link trajfuse::predictor.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(TRAJFUSE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/trajfuse)
+# trajfuse_predictor links the warning set privately; a static library still lists it
+# (as $<LINK_ONLY:>, so only its sanitizer link flags reach consumers), so it is exported too.
+install(TARGETS trajfuse_warnings EXPORT trajfuseTargets COMPONENT trajfuse_predictor)
+install(EXPORT trajfuseTargets NAMESPACE trajfuse:: DESTINATION ${TRAJFUSE_INSTALL_CMAKEDIR}
+  COMPONENT trajfuse_predictor)
+configure_package_config_file(cmake/trajfuseConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/generated/trajfuseConfig.cmake INSTALL_DESTINATION ${TRAJFUSE_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/generated/trajfuseConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/generated/trajfuseConfig.cmake
+  ${CMAKE_BINARY_DIR}/generated/trajfuseConfigVersion.cmake
+  DESTINATION ${TRAJFUSE_INSTALL_CMAKEDIR} COMPONENT trajfuse_predictor)
 
 if(TRAJFUSE_BUILD_TESTS)
   enable_testing()

@@ -13,6 +13,8 @@ PACKAGES=(
   sumo sumo-tools
   # the second-language forward-pass check and Python tests use Debian's python3
   python3 python3-numpy python3-pytest
+  # the Python module (python/, docs/python.md) builds with pybind11 against Debian's python3
+  pybind11-dev python3-dev
 )
 
 missing=()

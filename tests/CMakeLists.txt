@@ -29,7 +29,27 @@ endif()
 # Tests in Debian's python3 (numpy): a second language checking the numbers.
 file(GLOB TRAJFUSE_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
 if(TRAJFUSE_PY_TESTS)
-  add_test(NAME python_tests COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  # The bindings tests need the built module: they run as python_bindings below.
+  file(GLOB TRAJFUSE_BINDINGS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bindings*.py)
+  list(TRANSFORM TRAJFUSE_BINDINGS_TESTS PREPEND --ignore= OUTPUT_VARIABLE TRAJFUSE_BINDINGS_IGNORES)
+  add_test(NAME python_tests COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python
+    ${TRAJFUSE_BINDINGS_IGNORES})
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT
     "TRAJFUSE_CLI=$<TARGET_FILE:trajfuse>;TRAJFUSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
 endif()
+
+# The Python module against the CLI; registered only when the module is built,
+# so a build without it has no such test rather than a silently skipped one.
+if(TARGET trajfuse_python)
+  file(GLOB TRAJFUSE_BINDINGS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bindings*.py)
+  add_test(NAME python_bindings COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${TRAJFUSE_BINDINGS_TESTS})
+  set_tests_properties(python_bindings PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:trajfuse_python>;TRAJFUSE_CLI=$<TARGET_FILE:trajfuse>;TRAJFUSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 300)
+endif()
+
+# The installed CMake package, used by a separate consumer project (tests/install).
+add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+  ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_consumer ${CMAKE_CXX_COMPILER})
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
