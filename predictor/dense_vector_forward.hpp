@@ -1,10 +1,10 @@
 #pragma once
-// Forward pass of one input vector through a DenseNetwork<double>, for the
-// single-agent hot path (the online loop calls it per agent per tick). The
-// weights are kept column-major so each layer is a sum of scaled columns,
-// which vectorises without reassociating any sum; the kernel is compiled
-// twice (AVX2 and baseline x86-64) and picked at load time by the CPU.
-// Results equal DenseNetwork::forward up to floating-point summation order.
+// Inference-only forward pass of a DenseNetwork<double> for the hot paths
+// (one agent, or the agents of one tick). The weights are kept column-major;
+// on CPUs with AVX2 and FMA a register-tiled kernel (16 outputs x 2 agents)
+// runs, elsewhere a portable loop. Each output sums its terms in input order
+// either way; results equal DenseNetwork::forward up to rounding (FMA and
+// summation order), far inside the 1e-9 the method asks of two implementations.
 #include <Eigen/Core>
 #include <span>
 #include <vector>
@@ -19,14 +19,19 @@ class DenseVectorForward {
   // x: input_size() numbers. Returns the output_size() logits (owned here,
   // valid until the next call). Never allocates.
   std::span<const double> forward(std::span<const double> x);
+  // x: input_size() x n, one agent per column. Returns output_size() x m
+  // logits with m >= n (only the first n columns are this call's); valid until
+  // the next call. Allocates only when n exceeds every earlier call's.
+  const Eigen::MatrixXd& forward_batch(const Eigen::MatrixXd& x);
   int input_size() const { return sizes_.front(); }
   int output_size() const { return sizes_.back(); }
 
  private:
   std::vector<int> sizes_;
   std::vector<Eigen::MatrixXd> weights_;  // column-major copies, out x in
+  void run(const double* x, int n);
   std::vector<Eigen::VectorXd> biases_;
-  std::vector<Eigen::VectorXd> buffers_;
+  std::vector<Eigen::MatrixXd> buffers_;  // per layer, output_size x (widest batch so far)
 };
 
 }  // namespace trajfuse

@@ -13,7 +13,8 @@ constexpr int kBatchBlock = 32;
 }  // namespace
 
 FusionPipeline::FusionPipeline(FusionModel model)
-    : model_(std::move(model)), builder_(model_.predictor, model_.fusion.frame), vector_forward_(model_.network) {
+    : model_(std::move(model)), builder_(model_.predictor, model_.fusion.frame), vector_forward_(model_.network),
+      batch_forward_(model_.network) {
   const int length = builder_.layout().length();
   if (model_.network.input_size() != length || model_.network.output_size() != kNumFusionCandidates ||
       model_.stats.size() != length) {
@@ -21,9 +22,9 @@ FusionPipeline::FusionPipeline(FusionModel model)
                      " features, " + std::to_string(kNumFusionCandidates) + " candidates)");
   }
   features_.setZero(length, 1);
-  model_.network.forward(features_, workspace_);  // sizes the workspace once
   batch_inputs_.resize(kBatchBlock);
   batch_features_.setZero(length, kBatchBlock);
+  batch_forward_.forward_batch(batch_features_);  // sizes its buffers once
 }
 
 void FusionPipeline::finish(const FusionInputs& inputs, const double* logits, FusionResult& out) const {
@@ -70,7 +71,8 @@ void FusionPipeline::fuse_batch(std::span<const HistoryView> histories,
       builder_.build(histories[begin + j], *baselines[begin + j], batch_inputs_[j], phi);
       model_.stats.standardize(phi);
     }
-    const auto& logits = model_.network.forward(batch_features_.leftCols(n), batch_workspace_);
+    if (n < kBatchBlock) batch_features_.rightCols(kBatchBlock - n).setZero();  // unused columns stay finite
+    const auto& logits = batch_forward_.forward_batch(batch_features_);
     for (Eigen::Index j = 0; j < n; ++j) finish(batch_inputs_[j], logits.col(j).data(), out[begin + j]);
   }
 }

@@ -32,8 +32,8 @@ class FusionPipeline {
   void fuse(HistoryView history, const Trajectory& baseline, FusionResult& out);
   FusionResult fuse(HistoryView history, const Trajectory& baseline);
 
-  // Many agents: the network runs on blocks of columns (matrix-matrix
-  // products). Same numbers as fuse() up to floating-point summation order.
+  // Many agents: the network runs on blocks of agents at once (each weight
+  // loaded once per pair of agents). Same numbers as fuse() up to rounding.
   void fuse_batch(std::span<const HistoryView> histories, std::span<const Trajectory* const> baselines,
                   std::span<FusionResult> out);
 
@@ -48,13 +48,12 @@ class FusionPipeline {
   FusionModel model_;
   FeatureBuilder builder_;
   DenseVectorForward vector_forward_;  // the single-agent network pass
+  DenseVectorForward batch_forward_;   // blocks of agents in fuse_batch
   // Scratch, sized once.
   FusionInputs inputs_;
   BatchMatrix<double> features_;
-  DenseWorkspace<double> workspace_;
   std::vector<FusionInputs> batch_inputs_;
   BatchMatrix<double> batch_features_;
-  DenseWorkspace<double> batch_workspace_;
 };
 
 }  // namespace trajfuse
