@@ -5,14 +5,18 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "apps/command.hpp"
 #include "eval/eval_config.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/evaluation_input.hpp"
+#include "eval/hash.hpp"
 #include "eval/report.hpp"
+#include "predictor/checkpoint.hpp"
 #include "predictor/errors.hpp"
+#include "predictor/fusion_pipeline.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/predictor_config.hpp"
 
@@ -24,6 +28,7 @@ struct EvaluateOptions {
   std::string samples;
   std::string baseline;
   std::string fused;
+  std::string model;
   std::vector<std::string> predictions;  // NAME=FILE
   std::string out;
   std::string config;
@@ -57,10 +62,45 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+// `--model M`: the fusion model runs in process on (samples, baseline), giving
+// the records `trajfuse fuse` would have written.
+FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline, const std::string& model_path,
+                         PredictorConfig& predictor) {
+  FusionPipeline pipeline(load_checkpoint(model_path));
+  predictor = pipeline.model().predictor;
+  std::unordered_map<std::string, const Prediction*> by_id;
+  for (const auto& p : baseline.records) by_id.emplace(p.id, &p);
+  FusedSet out;
+  out.file.role = "fused";
+  out.file.path = model_path;
+  out.file.sha256 = sha256_file(model_path);
+  out.records.reserve(samples.records.size());
+  FusionResult result;
+  for (std::size_t i = 0; i < samples.records.size(); ++i) {
+    const EvalSample& s = samples.records[i];
+    auto it = by_id.find(s.id);
+    if (it == by_id.end()) throw InputError(baseline.file.path + ": no baseline prediction for sample '" + s.id + "'");
+    const Trajectory& c0 = it->second->most_probable();
+    try {
+      pipeline.fuse(s.history, c0, result);
+    } catch (const InputError& e) {
+      throw InputError(samples.file.where(i) + ": " + e.what());
+    }
+    FusedRecord r;
+    r.id = s.id;
+    std::copy(result.weights.begin(), result.weights.end(), r.weights.begin());
+    r.fused = result.fused;
+    r.baseline = c0;
+    out.records.push_back(std::move(r));
+  }
+  return out;
+}
+
 int run_evaluate(const EvaluateOptions& opt) {
   const EvalConfig config = opt.config.empty() ? EvalConfig{} : load_eval_config(opt.config);
-  const bool fusion = !opt.fused.empty();
-  if (fusion && opt.baseline.empty()) throw InputError("--fused needs --baseline (the predictions it fused)");
+  if (!opt.fused.empty() && !opt.model.empty()) throw InputError("give --fused or --model, not both");
+  const bool fusion = !opt.fused.empty() || !opt.model.empty();
+  if (fusion && opt.baseline.empty()) throw InputError("--fused and --model need --baseline (the predictions fused)");
   if (fusion && !opt.predictions.empty()) {
     throw InputError("--predictions cannot be combined with --fused; run evaluate twice");
   }
@@ -82,12 +122,15 @@ int run_evaluate(const EvaluateOptions& opt) {
   std::vector<PredictionSet> sets;
   if (fusion) {
     predictor = opt.predictor_config.empty() ? PredictorConfig{} : load_predictor_config(opt.predictor_config);
-    resolved["predictor"] = predictor_config_to_json(predictor);
     baseline = read_prediction_set("baseline", opt.baseline);
-    fused = read_fused_set(opt.fused);
+    if (opt.model.empty()) {
+      fused = read_fused_set(opt.fused);
+    } else {
+      if (!opt.predictor_config.empty()) throw InputError("--model carries its own predictor config; drop --predictor-config");
+      fused = fuse_in_process(samples, baseline, opt.model, predictor);
+    }
+    resolved["predictor"] = predictor_config_to_json(predictor);
     timing["read_s"] = clock.lap();
-    // The lead's `--model M` replaces read_fused_set by running the fusion
-    // model on (samples, baseline) into a FusedSet; the rest is unchanged.
     ev = evaluate_fusion(samples, baseline, fused, predictor, config);
     in.baseline = &baseline;
     in.fused = &fused;
@@ -124,6 +167,7 @@ void add_evaluate_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--samples", opt->samples, "samples JSONL (with the truth future)")->required();
   sub->add_option("--baseline", opt->baseline, "baseline predictions JSONL ({\"id\", \"modes\", \"probs\"})");
   sub->add_option("--fused", opt->fused, "fused JSONL from `trajfuse fuse` (needs --baseline)");
+  sub->add_option("--model", opt->model, "fusion checkpoint: fuse in process instead of reading --fused");
   sub->add_option("--predictions", opt->predictions,
                   "NAME=FILE predictions JSONL scored side by side (repeatable)");
   sub->add_option("--out", opt->out, "output folder (created if missing)")->required();

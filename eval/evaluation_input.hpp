@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "predictor/features.hpp"
 #include "predictor/sample.hpp"
 #include "predictor/types.hpp"
 
@@ -22,7 +23,7 @@ struct EvalSample {
   std::string regime;  // "" when the file has none; then labelled from the truth
 };
 
-inline constexpr int kNumFusionCandidates = 6;  // C_0 (baseline) and C_1..C_5 (EKF)
+// kNumFusionCandidates (C_0 and C_1..C_5) comes from predictor/features.hpp.
 
 // One record of `trajfuse fuse`: {"id", "weights": [6], "fused": [T][2], "baseline": [T][2]}.
 struct FusedRecord {

@@ -107,3 +107,36 @@ TEST(TrainFusionCommand, OverlappingTrainAndHeldOutSetsAreRejected) {
 
 }  // namespace
 }  // namespace trajfuse
+
+namespace trajfuse {
+namespace {
+
+// `evaluate --model` fuses in process: its tables equal those of `fuse`
+// followed by `evaluate --fused` (an independent path through the files).
+TEST(EvaluateWithModel, MatchesFuseThenEvaluate) {
+  Files f;
+  ASSERT_EQ(test::run_cli(f.train_args(f.dir.file("m.json"))).exit_code, 0);
+  // evaluate wants exactly the evaluated samples' predictions.
+  const std::string held_baseline = f.dir.file("held_baseline.jsonl");
+  write_predictions(held_baseline, test::make_synthetic_set("held", 60, 6).baselines);
+  ASSERT_EQ(test::run_cli("fuse --quiet --model " + f.dir.file("m.json") + " --samples " + f.heldout +
+                          " --baseline " + held_baseline + " --out " + f.dir.file("fused.jsonl"))
+                .exit_code,
+            0);
+  const auto a = test::run_cli("evaluate --samples " + f.heldout + " --baseline " + held_baseline + " --fused " +
+                               f.dir.file("fused.jsonl") + " --out " + f.dir.file("ev_fused"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto b = test::run_cli("evaluate --samples " + f.heldout + " --baseline " + held_baseline + " --model " +
+                               f.dir.file("m.json") + " --out " + f.dir.file("ev_model"));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(test::read_file(f.dir.file("ev_fused") + "/per_sample.csv"),
+            test::read_file(f.dir.file("ev_model") + "/per_sample.csv"));
+  // report.md differs only where it names the inputs (a fused file vs the model).
+  EXPECT_EQ(test::run_cli("evaluate --samples " + f.heldout + " --baseline " + held_baseline + " --model " +
+                          f.dir.file("m.json") + " --fused " + f.dir.file("fused.jsonl") + " --out " + f.dir.file("x"))
+                .exit_code,
+            2);
+}
+
+}  // namespace
+}  // namespace trajfuse
