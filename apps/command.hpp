@@ -18,5 +18,12 @@ struct CommandSet {
 };
 
 void add_candidates_command(CLI::App& app, CommandSet& commands);
+void add_evaluate_command(CLI::App& app, CommandSet& commands);
+void add_predict_command(CLI::App& app, CommandSet& commands);
+void add_train_baseline_command(CLI::App& app, CommandSet& commands);
+void add_train_fusion_command(CLI::App& app, CommandSet& commands);
+void add_fuse_command(CLI::App& app, CommandSet& commands);
+void add_simulate_command(CLI::App& app, CommandSet& commands);
+void add_import_command(CLI::App& app, CommandSet& commands);
 
 }  // namespace trajfuse::cli

@@ -16,6 +16,13 @@ int main(int argc, char** argv) {
 
   cli::CommandSet commands;
   cli::add_candidates_command(app, commands);
+  cli::add_evaluate_command(app, commands);
+  cli::add_predict_command(app, commands);
+  cli::add_train_baseline_command(app, commands);
+  cli::add_train_fusion_command(app, commands);
+  cli::add_fuse_command(app, commands);
+  cli::add_simulate_command(app, commands);
+  cli::add_import_command(app, commands);
 
   try {
     app.parse(argc, argv);

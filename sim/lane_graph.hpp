@@ -1,0 +1,51 @@
+#pragma once
+// The lane topology of a SUMO network as a plain value (no libsumo), and the
+// map context of a sample: the centrelines of every lane reachable within
+// `range` metres ahead of the vehicle, following every successor (never the
+// vehicle's own route), plus the other lanes of its own road.
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "eval/windows.hpp"
+#include "sim/sim_config.hpp"
+
+namespace trajfuse::sim {
+
+struct LaneInfo {
+  std::string id;
+  std::string edge;
+  std::vector<Point2> shape;            // centreline, in driving direction
+  std::vector<std::string> successors;  // lanes a vehicle can enter from its end
+  bool internal = false;                // a lane inside a junction
+};
+
+class LaneGraph : public MapProvider {
+ public:
+  LaneGraph() = default;
+  LaneGraph(const std::vector<LaneInfo>& lanes, const MapConfig& config);
+
+  // Lanes ordered by the distance along which they are reached, then id;
+  // each clipped to the stretch within range and resampled every
+  // `point_spacing` metres (both ends kept). Empty when `now.lane` is unknown.
+  std::vector<LaneCenterline> lanes_ahead(const TrackPoint& now) const override;
+
+  std::size_t size() const { return lanes_.size(); }
+
+ private:
+  struct Lane {
+    std::string id;
+    std::vector<Point2> shape;
+    std::vector<double> arc;   // cumulative length at each shape point
+    std::vector<int> next;     // successor lane indices
+    std::vector<int> siblings; // other lanes of the same (non-internal) edge
+  };
+  double project(const Lane& lane, const Point2& p) const;
+  std::vector<Point2> resample(const Lane& lane, double from, double to) const;
+
+  std::vector<Lane> lanes_;
+  std::unordered_map<std::string, int> index_;
+  MapConfig config_;
+};
+
+}  // namespace trajfuse::sim

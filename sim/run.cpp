@@ -1,0 +1,188 @@
+#include "sim/run.hpp"
+
+#include <libsumo/libsumo.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "predictor/errors.hpp"
+#include "sim/lane_graph_sumo.hpp"
+#include "sim/recorder.hpp"
+#include "sim/session.hpp"
+#include "sim/stressors.hpp"
+
+namespace trajfuse::sim {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t ms(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1000.0)); }
+
+std::string num(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ",") + s;
+  return out;
+}
+
+// Inserts the ego once its departure time has come.
+class EgoInserter {
+ public:
+  EgoInserter(const Scenario& s, const SumoInputs& in) {
+    if (!s.ego || !s.ego->depart) return;
+    id_ = s.ego->id;
+    depart_ms_ = ms(*s.ego->depart);
+    route_ = s.ego->route.empty() ? in.main_route : s.ego->route;
+    type_ = !s.ego->type.empty() ? s.ego->type : (!in.car_type.empty() ? in.car_type : "DEFAULT_VEHTYPE");
+  }
+  void update(const SumoSession& session, std::int64_t t_ms) {
+    if (id_.empty() || done_ || t_ms < depart_ms_) return;
+    session.call(id_, "inserting the ego", [&] {
+      libsumo::Route::add("trajfuse_ego_route", route_);
+      libsumo::Vehicle::add(id_, "trajfuse_ego_route", type_, "now", "best", "base", "max");
+    });
+    done_ = true;
+  }
+
+ private:
+  std::string id_, type_;
+  std::vector<std::string> route_;
+  std::int64_t depart_ms_ = 0;
+  bool done_ = false;
+};
+
+}  // namespace
+
+std::vector<std::string> sumo_options(const Scenario& s, const SimConfig& config, const SumoInputs& in,
+                                      std::uint64_t seed, const std::string& log_path) {
+  std::vector<std::string> o;
+  const auto* ext = std::get_if<ExternalScenario>(&s.road);
+  if (!in.config.empty()) {
+    o = {"-c", in.config};
+  } else {
+    o = {"-n", in.net};
+    if (!in.routes.empty()) o.insert(o.end(), {"-r", join(in.routes)});
+    if (!in.additional.empty()) o.insert(o.end(), {"-a", join(in.additional)});
+  }
+  o.insert(o.end(), {"--step-length", num(ext && ext->step_length ? *ext->step_length : config.step_length)});
+  o.insert(o.end(), {"--seed", std::to_string(seed),
+                     "--no-step-log", "true",
+                     "--duration-log.disable", "true",
+                     // warnings go to the log file only, never to the terminal
+                     "--no-warnings", "true",
+                     "--collision.action", s.collisions.action,
+                     "--collision.check-junctions", s.collisions.check_junctions ? "true" : "false",
+                     "--time-to-teleport", num(s.collisions.time_to_teleport)});
+  // Gradual lane changes for built-in families; an existing scenario keeps its own.
+  if (!ext) o.insert(o.end(), {"--lanechange.duration", num(config.lane_change_duration)});
+  if (!log_path.empty()) o.insert(o.end(), {"--error-log", log_path});
+  if (ext) o.insert(o.end(), ext->args.begin(), ext->args.end());
+  return o;
+}
+
+RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOptions& options) {
+  RunResult r;
+  // netconvert and libsumo look for their data files under SUMO_HOME.
+  ::setenv("SUMO_HOME", config.sumo_home.c_str(), 0);
+
+  const auto t0 = Clock::now();
+  r.inputs = compile_scenario(s, options.cache_dir.empty() ? default_cache_dir() : options.cache_dir);
+  const auto t1 = Clock::now();
+  r.compile_seconds = std::chrono::duration<double>(t1 - t0).count();
+
+  const auto opts = sumo_options(s, config, r.inputs, options.seed, options.log_path);
+  for (std::size_t i = 0; i < opts.size(); ++i) {
+    const bool is_path = i > 0 && (opts[i - 1] == "-c" || opts[i - 1] == "-n" || opts[i - 1] == "-r" ||
+                                   opts[i - 1] == "-a" || opts[i - 1] == "--error-log");
+    r.sumo_options.push_back(is_path ? std::filesystem::path(opts[i]).filename().string() : opts[i]);
+  }
+
+  SumoSession session(s.name, options.seed, opts, options.log_path);
+  r.sumo_version = SumoSession::version().second;
+  const std::int64_t step_ms = ms(session.step_length());
+  const std::int64_t period_ms = ms(config.record_period);
+  if (step_ms <= 0 || period_ms % step_ms != 0) {
+    throw InputError("scenario '" + s.name + "': the recording period (" + num(config.record_period) +
+                     " s) is not a whole number of SUMO steps (" + num(session.step_length()) + " s)");
+  }
+  r.lanes = LaneGraph(read_sumo_lanes(session), config.map);
+
+  r.begin_ms = session.time_ms();
+  r.record_start_ms = r.begin_ms + ms(s.warmup);
+  std::int64_t end_ms = r.record_start_ms + ms(s.duration);
+  // An existing scenario's own end time (its .sumocfg "end") is respected.
+  const double own_end = session.call("", "reading the end time", [] { return libsumo::Simulation::getEndTime(); });
+  if (own_end > 0) end_ms = std::min(end_ms, ms(own_end));
+  Recorder recorder("sumo", s.name + "/" + std::to_string(options.seed), period_ms);
+  StressorEngine stressors(s.stressors, options.seed, s.family == Family::kSumo);
+  if (s.ego) stressors.exclude(s.ego->id);
+  EgoInserter ego(s, r.inputs);
+  std::set<std::pair<std::string, std::string>> collided;
+  std::int64_t next_progress = r.begin_ms;
+
+  using libsumo::Simulation;
+  using libsumo::Vehicle;
+  while (session.time_ms() < end_ms) {
+    ego.update(session, session.time_ms());
+    session.step();
+    ++r.steps;
+    const std::int64_t t = session.time_ms();
+    const bool recording = t >= r.record_start_ms;
+    const auto count = static_cast<std::size_t>(session.call("", "counting vehicles", [] { return Vehicle::getIDCount(); }));
+    r.vehicle_steps += count;
+
+    session.call("", "reading this step's events", [&] {
+      for (const auto& c : Simulation::getCollisions()) collided.emplace(c.collider, c.victim);
+      const auto teleported = Simulation::getStartingTeleportIDList();
+      r.teleports += teleported.size();
+      for (const auto& id : teleported) recorder.mark_gap(id);
+      stressors.on_removed(teleported);
+      stressors.on_removed(Simulation::getArrivedIDList());
+    });
+    if (s.family == Family::kSumo) {
+      // Existing scenarios get their driver parameters vehicle by vehicle.
+      stressors.on_departed(session, session.call("", "listing departures", [] { return Simulation::getDepartedIDList(); }));
+    }
+    if (recording) {
+      stressors.on_step(session, t, count);
+      if (recorder.is_tick(t)) {
+        recorder.record(session, t, session.call("", "listing vehicles", [] { return Vehicle::getIDList(); }));
+      }
+    }
+    if (options.progress && t >= next_progress) {
+      options.progress({static_cast<double>(t) / 1000.0, static_cast<double>(end_ms) / 1000.0, count});
+      next_progress = t + 1000;
+    }
+    if (session.call("", "checking for remaining vehicles", [] { return Simulation::getMinExpectedNumber(); }) <= 0 &&
+        s.family == Family::kSumo) {
+      r.ended_early = true;
+      break;
+    }
+  }
+  r.end_ms = session.time_ms();
+  r.stressors = stressors.counts_json();
+  session.close();
+  r.simulate_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
+
+  r.vehicles = recorder.vehicles_seen();
+  r.collisions = collided.size();
+  r.tracks = recorder.take_tracks();
+  if (s.ego) {
+    for (const auto& tr : r.tracks) {
+      if (tr.agent == s.ego->id || tr.agent.rfind(s.ego->id + "~", 0) == 0) r.ego_seen = true;
+    }
+  }
+  return r;
+}
+
+}  // namespace trajfuse::sim

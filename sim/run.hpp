@@ -1,0 +1,59 @@
+#pragma once
+// One headless scenario run: compile, start libsumo, warm up, record every
+// vehicle while stressors act, close. Returns the tracks and the lane graph
+// the windows need, plus what happened (for the manifest).
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "eval/tracks_csv.hpp"
+#include "sim/compiler.hpp"
+#include "sim/lane_graph.hpp"
+#include "sim/scenario.hpp"
+#include "sim/sim_config.hpp"
+
+namespace trajfuse::sim {
+
+struct RunProgress {
+  double time = 0.0;  // s, simulation time now
+  double end = 0.0;   // s, when the run ends
+  std::size_t vehicles = 0;
+};
+
+struct RunOptions {
+  std::uint64_t seed = 0;
+  std::string cache_dir;  // default_cache_dir() when empty
+  std::string log_path;   // SUMO's message log; none when empty
+  std::function<void(const RunProgress&)> progress;  // called about once per simulated second
+};
+
+struct RunResult {
+  TrackSet tracks;
+  LaneGraph lanes;
+  SumoInputs inputs;
+  std::string sumo_version;
+  std::vector<std::string> sumo_options;  // as passed, input paths reduced to file names
+  std::int64_t begin_ms = 0;         // simulation time at start
+  std::int64_t record_start_ms = 0;  // after the warm-up
+  std::int64_t end_ms = 0;           // when the run stopped
+  bool ended_early = false;          // the scenario ran out of vehicles
+  std::size_t steps = 0;
+  std::size_t vehicle_steps = 0;
+  std::size_t vehicles = 0;          // distinct vehicles recorded
+  std::size_t collisions = 0;        // distinct colliding pairs (SUMO's collision list)
+  std::size_t teleports = 0;
+  bool ego_seen = false;
+  nlohmann::ordered_json stressors;  // events started per kind
+  double compile_seconds = 0.0;
+  double simulate_seconds = 0.0;
+};
+
+// The sumo options for a run (without the program name).
+std::vector<std::string> sumo_options(const Scenario& s, const SimConfig& config, const SumoInputs& in,
+                                      std::uint64_t seed, const std::string& log_path);
+
+RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOptions& options);
+
+}  // namespace trajfuse::sim

@@ -1,0 +1,65 @@
+#pragma once
+// The one wrapper around libsumo (style.md, "Thin wrappers at the edges").
+// libsumo is a process-global API: one simulation per process. A SumoSession
+// starts it in its constructor and always closes it in its destructor; a
+// second session while one is open is refused. Every libsumo error becomes a
+// RuntimeFailure naming the scenario, the vehicle and the simulation time.
+#include <cstdint>
+#include <exception>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "predictor/errors.hpp"
+
+namespace trajfuse::sim {
+
+class SumoSession {
+ public:
+  // `args` are sumo's options (without the program name). `log_path` is the
+  // file sumo writes its messages to (--error-log), read to explain failures.
+  // A scenario SUMO cannot load is an InputError.
+  SumoSession(std::string scenario, std::uint64_t seed, const std::vector<std::string>& args,
+              std::string log_path);
+  ~SumoSession();
+  SumoSession(const SumoSession&) = delete;
+  SumoSession& operator=(const SumoSession&) = delete;
+
+  // Advances one step.
+  void step();
+  // Simulation time in integer milliseconds (updated by step()).
+  std::int64_t time_ms() const { return time_ms_; }
+  double step_length() const { return step_length_; }
+  // Closes libsumo; idempotent. The destructor calls it too.
+  void close();
+  bool is_open() const { return open_; }
+
+  // Runs one libsumo call `f`; any exception it throws becomes a
+  // RuntimeFailure "scenario 'S' (seed N), vehicle 'V', t=12.300 s: <what>: <message>".
+  template <class F>
+  decltype(auto) call(const std::string& vehicle, const char* what, F&& f) const {
+    try {
+      return std::forward<F>(f)();
+    } catch (const std::exception& e) {
+      throw RuntimeFailure(context(vehicle) + ": " + what + ": " + e.what());
+    }
+  }
+
+  // "scenario 'S' (seed N), vehicle 'V', t=12.300 s"; with an empty vehicle,
+  // the vehicle SUMO's own message names, if any.
+  std::string context(const std::string& vehicle, const std::string& message = "") const;
+  const std::string& scenario() const { return scenario_; }
+
+  // "SUMO 1.15.0" and the TraCI API level, without starting a simulation.
+  static std::pair<int, std::string> version();
+
+ private:
+  std::string scenario_;
+  std::uint64_t seed_;
+  std::string log_path_;
+  std::int64_t time_ms_ = 0;
+  double step_length_ = 0.0;
+  bool open_ = false;
+};
+
+}  // namespace trajfuse::sim

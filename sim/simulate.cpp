@@ -1,0 +1,163 @@
+#include "sim/simulate.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+
+#include "predictor/errors.hpp"
+#include "predictor/json_io.hpp"
+#include "predictor/version.hpp"
+#include "eval/hash.hpp"
+
+namespace trajfuse::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kManifest = "manifest.json";
+constexpr const char* kTracks = "tracks.csv";
+constexpr const char* kSamples = "samples.jsonl";
+constexpr const char* kTiming = "timing.json";
+constexpr const char* kSumoLog = "sumo.log";
+
+// Clears what an earlier run left, manifest first: a folder must never hold a
+// manifest next to files of another run.
+void prepare_out_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw InputError(dir + ": cannot create the output folder: " + ec.message());
+  for (const char* f : {kManifest, kTracks, kSamples, kTiming, kSumoLog}) fs::remove(fs::path(dir) / f, ec);
+}
+
+Json input_files_json(const SumoInputs& in) {
+  Json j = Json::object();
+  if (!in.cache_key.empty()) {
+    j["compiled"] = in.cache_key;
+    return j;
+  }
+  auto entry = [](const std::string& path) {
+    return Json{{"file", fs::path(path).filename().string()}, {"sha256", sha256_file(path)}};
+  };
+  if (!in.config.empty()) j["config"] = entry(in.config);
+  if (!in.net.empty()) j["net"] = entry(in.net);
+  Json routes = Json::array(), additional = Json::array();
+  for (const auto& r : in.routes) routes.push_back(entry(r));
+  for (const auto& a : in.additional) additional.push_back(entry(a));
+  j["routes"] = routes;
+  j["additional"] = additional;
+  return j;
+}
+
+std::string hostname() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace
+
+SimulateSummary simulate(const SimulateRequest& req) {
+  const auto t0 = Clock::now();
+  const Scenario& s = req.scenario;
+  prepare_out_dir(req.out_dir);
+  const fs::path out(req.out_dir);
+
+  RunOptions options;
+  options.seed = req.seed;
+  options.cache_dir = req.cache_dir;
+  options.log_path = (out / kSumoLog).string();
+  options.progress = req.progress;
+  RunResult run = run_scenario(s, req.config, options);
+
+  const auto t1 = Clock::now();
+  write_tracks_csv((out / kTracks).string(), run.tracks);
+
+  WindowContext ctx;
+  ctx.seed = req.seed;
+  ctx.perception = s.perception;
+  ctx.map = &run.lanes;
+  if (s.ego) ctx.ego_agent = s.ego->id;
+  AtomicFileWriter samples((out / kSamples).string());
+  const WindowStats stats = build_windows(run.tracks, req.config.windows, ctx, [&](const Sample& sample) {
+    samples.stream() << dump_json(sample_to_json(sample)) << '\n';
+  });
+  samples.commit();
+  const auto t2 = Clock::now();
+
+  SimulateSummary summary;
+  summary.tracks = run.tracks.size();
+  summary.track_points = count_points(run.tracks);
+  summary.vehicles = run.vehicles;
+  summary.windows = stats;
+
+  const Json scenario_json = scenario_to_json(s);
+  const Json config_json = sim_config_to_json(req.config);
+  const std::string config_hash =
+      sha256_hex(dump_json(Json{{"scenario", scenario_json}, {"config", config_json}}));
+
+  Json timing;
+  timing["format"] = kTimingFormat;
+  timing["wall_seconds"] = {{"compile", run.compile_seconds},
+                            {"simulate", run.simulate_seconds},
+                            {"windows_and_files", std::chrono::duration<double>(t2 - t1).count()},
+                            {"total", std::chrono::duration<double>(Clock::now() - t0).count()}};
+  timing["simulated_seconds"] = static_cast<double>(run.end_ms - run.begin_ms) / 1000.0;
+  timing["steps"] = run.steps;
+  timing["vehicle_steps"] = run.vehicle_steps;
+  timing["vehicle_steps_per_second"] =
+      run.simulate_seconds > 0 ? static_cast<double>(run.vehicle_steps) / run.simulate_seconds : 0.0;
+  timing["compiled_scenario_reused"] = run.inputs.reused;
+  timing["host"] = hostname();
+  timing["finished_at"] = utc_now();
+  write_text_file_atomic((out / kTiming).string(), timing.dump(2) + "\n");
+
+  Json m;
+  m["format"] = kSimulateFormat;
+  m["scenario"] = {{"name", s.name}, {"family", family_name(s.family)}, {"file", s.file}};
+  m["seed"] = req.seed;
+  m["seeds"] = {{"sumo", req.seed}, {"stressors", req.seed}, {"perception", req.seed}};
+  m["sumo"] = {{"version", run.sumo_version}, {"options", run.sumo_options}, {"inputs", input_files_json(run.inputs)}};
+  m["provenance"] = {{"trajfuse_version", kVersion},
+                     {"git_commit", kGitCommit},
+                     {"build_type", kBuildType},
+                     {"config_hash", config_hash},
+                     {"config_file", req.config_file}};
+  m["time"] = {{"begin", static_cast<double>(run.begin_ms) / 1000.0},
+               {"record_start", static_cast<double>(run.record_start_ms) / 1000.0},
+               {"end", static_cast<double>(run.end_ms) / 1000.0},
+               {"ended_early", run.ended_early}};
+  m["files"] = {{"tracks", {{"path", kTracks}, {"format", kTracksCsvFormat}, {"rows", summary.track_points}}},
+                {"samples", {{"path", kSamples}, {"format", kSamplesFormat}, {"count", stats.samples}}},
+                {"timing", kTiming},
+                {"sumo_log", kSumoLog}};
+  m["samples"] = kSamplesFormat;
+  m["counts"] = {{"vehicles", run.vehicles},
+                 {"tracks", summary.tracks},
+                 {"track_points", summary.track_points},
+                 {"samples", stats.samples},
+                 {"regimes", stats.regimes_to_json()}};
+  m["events"] = {{"stressors", run.stressors}, {"collisions", run.collisions}, {"teleports", run.teleports}};
+  m["ego"] = s.ego ? Json{{"id", s.ego->id}, {"seen", run.ego_seen}} : Json(nullptr);
+  m["resolved"] = {{"scenario", scenario_json}, {"config", config_json}};
+  write_text_file_atomic((out / kManifest).string(), m.dump(2) + "\n");
+
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace trajfuse::sim

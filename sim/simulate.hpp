@@ -1,0 +1,44 @@
+#pragma once
+// `trajfuse simulate`: one scenario, one seed -> an output folder with
+//   tracks.csv     every vehicle at every recording tick (eval/tracks_csv.hpp)
+//   samples.jsonl  the windows (eval/windows.hpp), format trajfuse.samples/1
+//   timing.json    wall-clock times and host (the only non-deterministic file)
+//   manifest.json  format trajfuse.simulate/1: scenario, seed, SUMO version,
+//                  provenance, counts per regime; written last, so a folder
+//                  with a manifest is complete
+//   sumo.log       SUMO's own warnings and errors
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "eval/windows.hpp"
+#include "sim/run.hpp"
+#include "sim/scenario.hpp"
+#include "sim/sim_config.hpp"
+
+namespace trajfuse::sim {
+
+inline constexpr const char* kSimulateFormat = "trajfuse.simulate/1";
+inline constexpr const char* kTimingFormat = "trajfuse.timing/1";
+
+struct SimulateRequest {
+  Scenario scenario;
+  SimConfig config;
+  std::string config_file;  // where config came from ("" = built-in defaults)
+  std::uint64_t seed = 0;
+  std::string out_dir;
+  std::string cache_dir;    // default_cache_dir() when empty
+  std::function<void(const RunProgress&)> progress;
+};
+
+struct SimulateSummary {
+  std::size_t tracks = 0;
+  std::size_t track_points = 0;
+  std::size_t vehicles = 0;
+  WindowStats windows;
+  double wall_seconds = 0.0;
+};
+
+SimulateSummary simulate(const SimulateRequest& request);
+
+}  // namespace trajfuse::sim
