@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "eval/csv_field.hpp"
 #include "eval/hash.hpp"
 #include "eval/report.hpp"
 #include "predictor/json_io.hpp"
@@ -108,18 +109,6 @@ void append_number(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
-void append_csv_field(std::string& out, const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) {
-    out += s;
-    return;
-  }
-  out.push_back('"');
-  for (char c : s) {
-    if (c == '"') out.push_back('"');
-    out.push_back(c);
-  }
-  out.push_back('"');
-}
 
 }  // namespace
 

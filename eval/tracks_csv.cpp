@@ -10,6 +10,7 @@
 #include <ostream>
 #include <tuple>
 
+#include "eval/csv_field.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 
@@ -39,18 +40,6 @@ void append_optional(std::string& out, const std::optional<double>& value, int d
   if (value) append_number(out, *value, decimals);
 }
 
-void append_text(std::string& out, const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) {
-    out += s;
-    return;
-  }
-  out.push_back('"');
-  for (char c : s) {
-    if (c == '"') out.push_back('"');
-    out.push_back(c);
-  }
-  out.push_back('"');
-}
 
 // Splits one CSV line (RFC 4180 quoting, no embedded line breaks).
 bool split_csv_line(const std::string& line, std::vector<std::string>& fields) {
@@ -143,11 +132,11 @@ void write_tracks_csv(std::ostream& out, const TrackSet& tracks) {
   for (const auto& track : tracks) {
     for (const auto& p : track.points) {
       row.clear();
-      append_text(row, track.source);
+      append_csv_field(row, track.source);
       row.push_back(',');
-      append_text(row, track.scene);
+      append_csv_field(row, track.scene);
       row.push_back(',');
-      append_text(row, track.agent);
+      append_csv_field(row, track.agent);
       row.push_back(',');
       append_number(row, static_cast<double>(p.t_ms) / 1000.0, kTimeDecimals);
       row.push_back(',');
@@ -165,11 +154,11 @@ void write_tracks_csv(std::ostream& out, const TrackSet& tracks) {
       row.push_back(',');
       append_optional(row, p.width, kSizeDecimals);
       row.push_back(',');
-      append_text(row, track.type);
+      append_csv_field(row, track.type);
       row.push_back(',');
-      append_text(row, p.lane);
+      append_csv_field(row, p.lane);
       row.push_back(',');
-      append_text(row, p.edge);
+      append_csv_field(row, p.edge);
       row.push_back('\n');
       out << row;
     }

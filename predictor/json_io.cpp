@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -11,11 +12,20 @@
 
 namespace trajfuse {
 
-std::string format_double(double value) {
+void append_double(std::string& out, double value) {
   if (!std::isfinite(value)) throw InputError("cannot write a non-finite number to JSON");
+  // to_chars with a precision is defined as printf's "%.17g" in the C locale,
+  // without printf's format parsing and locale look-ups (a third of the time
+  // of writing samples went there).
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, 17);
+  out.append(buf, r.ptr);
+}
+
+std::string format_double(double value) {
+  std::string s;
+  append_double(s, value);
+  return s;
 }
 
 namespace {
@@ -48,7 +58,7 @@ void dump_into(const Json& v, std::string& out) {
       break;
     }
     case nlohmann::json::value_t::number_float:
-      out += format_double(v.template get<double>());
+      append_double(out, v.template get<double>());
       break;
     default:
       out += v.dump();

@@ -13,7 +13,9 @@
 namespace trajfuse {
 
 // "%.17g": every double printed so that it parses back to the same bits.
+// Throws InputError on a non-finite value (JSON has no NaN or infinity).
 std::string format_double(double value);
+void append_double(std::string& out, double value);
 
 // Serialises compactly, doubles with 17 significant digits, object keys in the
 // json type's own order. Throws InputError on a non-finite number.
