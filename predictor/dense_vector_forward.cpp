@@ -30,8 +30,9 @@ void affine_portable(const double* w, const double* b, const double* x, int out,
 }
 
 // AVX2 + FMA: tiles of 16 outputs x 2 inputs held in 8 registers while j
-// runs, so every weight is loaded once per pair of agents. Rows beyond the
-// last full tile and an odd last input fall back to the portable loop.
+// runs, so every weight is loaded once per pair of agents; an odd last input
+// runs on its own (32-output tiles), and outputs beyond the last full tile
+// use scalar FMAs in the same order.
 __attribute__((target("avx2,fma"))) void affine_avx2(const double* w, const double* b, const double* x, int out,
                                                       int in, int n, bool relu, double* y) {
   const int rows = out - out % 16;
@@ -76,23 +77,26 @@ __attribute__((target("avx2,fma"))) void affine_avx2(const double* w, const doub
       y1[r] = relu ? std::max(s1, 0.0) : s1;
     }
   }
+  // A single column: tiles of 32 outputs, so that eight independent FMA
+  // chains hide the FMA latency (16 outputs would leave it latency-bound).
+  const int rows32 = out - out % 32;
   for (; c < n; ++c) {
     const double* x0 = x + static_cast<std::ptrdiff_t>(c) * in;
     double* y0 = y + static_cast<std::ptrdiff_t>(c) * out;
-    for (int r = 0; r < rows; r += 16) {
-      __m256d a[4];
-      for (int i = 0; i < 4; ++i) a[i] = _mm256_loadu_pd(b + r + 4 * i);
+    for (int r = 0; r < rows32; r += 32) {
+      __m256d a[8];
+      for (int i = 0; i < 8; ++i) a[i] = _mm256_loadu_pd(b + r + 4 * i);
       for (int j = 0; j < in; ++j) {
         const double* col = w + static_cast<std::ptrdiff_t>(j) * out + r;
         const __m256d s0 = _mm256_set1_pd(x0[j]);
-        for (int i = 0; i < 4; ++i) a[i] = _mm256_fmadd_pd(_mm256_loadu_pd(col + 4 * i), s0, a[i]);
+        for (int i = 0; i < 8; ++i) a[i] = _mm256_fmadd_pd(_mm256_loadu_pd(col + 4 * i), s0, a[i]);
       }
-      for (int i = 0; i < 4; ++i) {
+      for (int i = 0; i < 8; ++i) {
         if (relu) a[i] = _mm256_max_pd(a[i], _mm256_setzero_pd());
         _mm256_storeu_pd(y0 + r + 4 * i, a[i]);
       }
     }
-    for (int r = rows; r < out; ++r) {
+    for (int r = rows32; r < out; ++r) {
       double s0 = b[r];
       for (int j = 0; j < in; ++j) s0 = std::fma(w[static_cast<std::ptrdiff_t>(j) * out + r], x0[j], s0);
       y0[r] = relu ? std::max(s0, 0.0) : s0;
