@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "eval/windows_yaml.hpp"
 #include "predictor/config_reader.hpp"
 #include "predictor/errors.hpp"
 
@@ -17,24 +18,6 @@ const std::vector<std::pair<const char*, std::string CsvColumns::*>>& column_fie
       {"speed", &CsvColumns::speed},   {"vx", &CsvColumns::vx},           {"vy", &CsvColumns::vy},
       {"length", &CsvColumns::length}, {"width", &CsvColumns::width},     {"type", &CsvColumns::type}};
   return fields;
-}
-
-void read_windows(YamlMap& m, WindowConfig& w) {
-  m.read("dt", w.dt);
-  m.read("history", w.history);
-  m.read("horizon", w.horizon);
-  m.read("stride", w.stride);
-  YamlMap nb = m.child("neighbors");
-  nb.read("radius", w.neighbor_radius);
-  nb.read("history", w.neighbor_history);
-  nb.finish();
-  YamlMap r = m.child("regime");
-  r.read("stationary_speed", w.regime.stationary_speed);
-  r.read("min_heading_step", w.regime.min_heading_step);
-  r.read("turn_threshold", w.regime.turn_threshold);
-  r.read("accel_threshold", w.regime.accel_threshold);
-  r.finish();
-  m.finish();
 }
 
 void read_nuscenes(YamlMap& m, NuScenesImportConfig& n) {
@@ -71,7 +54,7 @@ ImportConfig from_node(const YAML::Node& node, const std::string& name) {
   ImportConfig c;
   YamlMap root(node, name, "");
   YamlMap windows = root.child("windows");
-  read_windows(windows, c.windows);
+  read_window_config(windows, c.windows);
   YamlMap nuscenes = root.child("nuscenes");
   read_nuscenes(nuscenes, c.nuscenes);
   YamlMap csv = root.child("csv");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "eval/windows_yaml.hpp"
 #include "predictor/config_reader.hpp"
 #include "predictor/errors.hpp"
 
@@ -29,21 +30,7 @@ SimConfig from_node(const YAML::Node& node, const std::string& name) {
   rec.finish();
 
   YamlMap win = root.child("windows");
-  win.read("dt", c.windows.dt);
-  win.read("history", c.windows.history);
-  win.read("horizon", c.windows.horizon);
-  win.read("stride", c.windows.stride);
-  YamlMap nb = win.child("neighbors");
-  nb.read("radius", c.windows.neighbor_radius);
-  nb.read("history", c.windows.neighbor_history);
-  nb.finish();
-  YamlMap reg = win.child("regime");
-  reg.read("stationary_speed", c.windows.regime.stationary_speed);
-  reg.read("min_heading_step", c.windows.regime.min_heading_step);
-  reg.read("turn_threshold", c.windows.regime.turn_threshold);
-  reg.read("accel_threshold", c.windows.regime.accel_threshold);
-  reg.finish();
-  win.finish();
+  read_window_config(win, c.windows);
 
   YamlMap map = root.child("map");
   map.read("range", c.map.range);
