@@ -1,6 +1,7 @@
 # The README's two commands. Each installs what is missing, builds, then runs.
-#   make demo   set-up + the main job on its built-in default
-#   make test   set-up + every test (unit, integration, Python) via ctest
+#   make demo   set-up + the main job (`trajfuse run`, configs/run.yaml) on its built-in default
+#   make test   set-up + every test (unit, integration, Python) via ctest, then the
+#               regression gate (`trajfuse regress`, configs/regression.yaml)
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
@@ -17,12 +18,12 @@ build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
 demo: build
-	mkdir -p results/runs/demo
-	$(BUILD)/apps/trajfuse candidates --in examples/histories.jsonl \
-	  --out results/runs/demo/candidates.jsonl --summary
+	$(BUILD)/apps/trajfuse run --config configs/run.yaml --out results/runs/default
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+	$(BUILD)/apps/trajfuse regress --suite configs/regression.yaml \
+	  --reference results/reference/regression.json --out $(BUILD)/regress
 
 bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b; done

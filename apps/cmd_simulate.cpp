@@ -13,6 +13,7 @@
 
 #include "predictor/errors.hpp"
 #include "sim/scenario.hpp"
+#include "sim/scenario_overrides.hpp"
 #include "sim/simulate.hpp"
 
 namespace trajfuse::cli {
@@ -26,6 +27,7 @@ struct SimulateOptions {
   std::vector<std::string> routes;
   std::vector<std::string> additional;
   std::string name;
+  std::vector<std::string> sets;  // --set key.path=value, scenario YAML only
   long long seed = 0;
   double duration = 0.0;
   double warmup = 0.0;
@@ -59,6 +61,9 @@ std::string name_from_file(const std::string& path) {
 sim::Scenario scenario_from_options(const SimulateOptions& opt) {
   const int given = !opt.scenario.empty() + !opt.sumocfg.empty() + !opt.net.empty();
   if (given != 1) throw InputError("give exactly one of --scenario, --sumocfg or --net");
+  if (!opt.sets.empty() && (opt.scenario.empty() || ends_with(opt.scenario, ".sumocfg"))) {
+    throw InputError("--set applies to a scenario YAML (--scenario)");
+  }
   if (opt.net.empty() && (!opt.routes.empty() || !opt.additional.empty())) {
     throw InputError("--routes and --additional go with --net");
   }
@@ -83,7 +88,9 @@ sim::Scenario scenario_from_options(const SimulateOptions& opt) {
     for (const auto& a : opt.additional) must_exist("--additional", a);
     s = sim::external_scenario(name_from_file(cfg.empty() ? opt.net : cfg), files);
   } else {
-    s = sim::load_scenario(opt.scenario);
+    std::vector<sim::ScenarioOverride> overrides;
+    for (const auto& text : opt.sets) overrides.push_back(sim::parse_override(text));
+    s = sim::load_scenario_with_overrides(opt.scenario, overrides);
   }
   if (!opt.name.empty()) s.name = opt.name;
   if (opt.has_duration) s.duration = opt.duration;
@@ -129,6 +136,7 @@ void add_simulate_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--routes", opt->routes, "route files for --net")->delimiter(',');
   sub->add_option("--additional", opt->additional, "additional files for --net")->delimiter(',');
   sub->add_option("--name", opt->name, "scenario name in ids and manifest (default: from the file)");
+  sub->add_option("--set", opt->sets, "override a scenario key, e.g. --set traffic.demand=3000 (repeatable)");
   sub->add_option("--seed", opt->seed, "seed of SUMO, stressors and perception noise")
       ->required()
       ->check(CLI::Range(0LL, 2147483647LL));

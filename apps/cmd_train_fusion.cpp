@@ -25,6 +25,7 @@ struct TrainFusionOptions {
   std::string predictor_config;
   std::string out;
   std::string timing;
+  int epochs = 0;
   bool quiet = false;
 };
 
@@ -34,7 +35,8 @@ nlohmann::ordered_json file_record(const std::string& path, const char* count_ke
 
 int run_train_fusion(const TrainFusionOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
-  const FusionConfig config = opt.config.empty() ? FusionConfig{} : load_fusion_config(opt.config);
+  FusionConfig config = opt.config.empty() ? FusionConfig{} : load_fusion_config(opt.config);
+  if (opt.epochs > 0) config.epochs = opt.epochs;
   const PredictorConfig predictor =
       opt.predictor_config.empty() ? PredictorConfig{} : load_predictor_config(opt.predictor_config);
 
@@ -114,6 +116,7 @@ void add_train_fusion_command(CLI::App& app, CommandSet& commands) {
                   "EKF candidate config YAML (default: built-in, = configs/predictor.yaml)");
   sub->add_option("--out", opt->out, "checkpoint JSON to write")->required();
   sub->add_option("--timing", opt->timing, "also write wall times to this timing.json");
+  sub->add_option("--epochs", opt->epochs, "override training.epochs")->check(CLI::PositiveNumber);
   sub->add_flag("--quiet", opt->quiet, "no per-epoch progress");
   commands.add(sub, [opt] { return run_train_fusion(*opt); });
 }

@@ -25,5 +25,10 @@ void add_train_fusion_command(CLI::App& app, CommandSet& commands);
 void add_fuse_command(CLI::App& app, CommandSet& commands);
 void add_simulate_command(CLI::App& app, CommandSet& commands);
 void add_import_command(CLI::App& app, CommandSet& commands);
+void add_run_command(CLI::App& app, CommandSet& commands);
+void add_regress_command(CLI::App& app, CommandSet& commands);
+void add_sweep_command(CLI::App& app, CommandSet& commands);
+void add_merge_command(CLI::App& app, CommandSet& commands);
+void add_closed_loop_command(CLI::App& app, CommandSet& commands);
 
 }  // namespace trajfuse::cli

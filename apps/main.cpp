@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   cli::CommandSet commands;
+  cli::add_run_command(app, commands);
   cli::add_candidates_command(app, commands);
   cli::add_evaluate_command(app, commands);
   cli::add_predict_command(app, commands);
@@ -23,6 +24,10 @@ int main(int argc, char** argv) {
   cli::add_fuse_command(app, commands);
   cli::add_simulate_command(app, commands);
   cli::add_import_command(app, commands);
+  cli::add_regress_command(app, commands);
+  cli::add_sweep_command(app, commands);
+  cli::add_merge_command(app, commands);
+  cli::add_closed_loop_command(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -19,3 +19,13 @@ bootstrap:                 # 95 % interval of the relative improvement fused vs 
 report:
   examples_per_regime: 3   # qualitative plots a regime, at improvement quantiles (i+0.5)/n
   cdf_max_points: 400      # points kept a curve in the error CDF figure
+warnings:                  # collision warnings, method.md section 10 (docs/evaluation.md "Collision warnings")
+  footprint_margin: 0.3    # m added on every side of each footprint rectangle
+  warn_ttc: 3.0            # s; a predicted conflict warns when dt x its first step <= this
+  radius: 50.0             # m; pairs farther apart (centre to centre now) are not scored
+  ego_length: 4.084        # m; ego footprint when a sample gives no "ego_size" (nuScenes ego)
+  ego_width: 1.730
+  min_heading_step: 0.10   # m; a shorter step is standing still and keeps the previous heading
+  other_length: 4.5        # m; footprint of an agent whose size is unknown (0)
+  other_width: 1.8
+  lead_time_bin: 0.0       # s; lead-time histogram bin width, 0 = the tick spacing dt

@@ -46,6 +46,9 @@ EvalConfig from_node(const YAML::Node& root_node, const std::string& name) {
   report.read("cdf_max_points", c.cdf_max_points);
   report.finish();
 
+  YamlMap warnings = root.child("warnings");
+  read_warning_config(warnings, c.warnings);
+
   root.finish();
   c.validate(name);
   return c;
@@ -74,6 +77,7 @@ void EvalConfig::validate(const std::string& where) const {
   }
   if (examples_per_regime < 0) bad("report.examples_per_regime", "must be >= 0");
   if (cdf_max_points < 2) bad("report.cdf_max_points", "must be >= 2");
+  warnings.validate(where);
 }
 
 EvalConfig load_eval_config(const std::string& path) { return from_node(load_yaml_file(path), path); }
@@ -98,6 +102,7 @@ nlohmann::ordered_json eval_config_to_json(const EvalConfig& c) {
                     {"confidence", c.bootstrap_confidence}};
   j["report"] = {{"examples_per_regime", c.examples_per_regime},
                  {"cdf_max_points", c.cdf_max_points}};
+  j["warnings"] = warning_config_to_json(c.warnings);
   return j;
 }
 

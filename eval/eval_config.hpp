@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "eval/regime.hpp"
+#include "eval/warnings.hpp"
 
 namespace trajfuse {
 
@@ -35,6 +36,9 @@ struct EvalConfig {
   int examples_per_regime = 3;
   // Error CDF polylines keep at most this many points (evenly spaced ranks).
   int cdf_max_points = 400;
+
+  // Collision warnings (method.md section 10), section `warnings:`.
+  WarningConfig warnings;
 
   // Throws InputError naming the offending key.
   void validate(const std::string& where) const;

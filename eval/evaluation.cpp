@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -158,6 +160,19 @@ void check_prediction_length(const Prediction& p, std::size_t horizon, const std
 
 }  // namespace
 
+std::vector<DataSource> count_sources(const SampleSet& samples) {
+  // Ordered maps: the report lists sources by name, reproducibly.
+  std::map<std::string, std::pair<std::size_t, std::set<std::string>>> by_source;
+  for (const auto& s : samples.records) {
+    auto& entry = by_source[s.source.empty() ? std::string("unknown") : s.source];
+    ++entry.first;
+    if (!s.scene.empty()) entry.second.insert(s.scene);
+  }
+  std::vector<DataSource> out;
+  for (const auto& [name, entry] : by_source) out.push_back({name, entry.first, entry.second.size()});
+  return out;
+}
+
 Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseline,
                            const FusedSet& fused, const PredictorConfig& predictor,
                            const EvalConfig& config) {
@@ -167,6 +182,7 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
   ev.top_k = config.top_k;
   ev.miss_threshold = config.miss_threshold;
   ev.inputs = {samples.file, baseline.file, fused.file};
+  ev.sources = count_sources(samples);
   ScoreTable& t = ev.table;
   start_table(t, samples, config, static_cast<std::size_t>(predictor.history));
   const auto base_of = align_records(samples, baseline.file, ids_of(baseline.records));
@@ -288,6 +304,7 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
   }
   ev.max_modes = {max_modes, 1};
   ev.groups = summarize(t, {{"fused", "baseline"}}, config);
+  ev.warnings = fusion_warnings(samples, baseline, base_of, fused, fused_of, predictor, config.warnings);
   return ev;
 }
 
@@ -299,6 +316,7 @@ Evaluation evaluate_predictions(const SampleSet& samples, const std::vector<Pred
   ev.top_k = config.top_k;
   ev.miss_threshold = config.miss_threshold;
   ev.inputs.push_back(samples.file);
+  ev.sources = count_sources(samples);
   ScoreTable& t = ev.table;
   start_table(t, samples, config, 2);
   std::vector<Displacement> scratch;
@@ -320,6 +338,7 @@ Evaluation evaluate_predictions(const SampleSet& samples, const std::vector<Pred
   std::vector<std::pair<std::string, std::string>> pairs;
   for (std::size_t j = 1; j < sets.size(); ++j) pairs.emplace_back(sets[j].name, sets[0].name);
   ev.groups = summarize(t, pairs, config);
+  ev.warnings = predictions_warnings(samples, sets, config.warnings);
   return ev;
 }
 

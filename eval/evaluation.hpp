@@ -19,6 +19,7 @@
 #include "eval/eval_config.hpp"
 #include "eval/evaluation_input.hpp"
 #include "eval/regime.hpp"
+#include "eval/warnings_offline.hpp"
 #include "predictor/predictor_config.hpp"
 
 namespace trajfuse {
@@ -57,6 +58,15 @@ struct GroupSummary {
   double mean(const ScoreTable& t, std::string_view column) const { return means[t.index(column)]; }
 };
 
+// Samples and distinct scenes of one data source ("sumo", "nuscenes", ...;
+// "unknown" for samples without a source), so a report says what it measured.
+struct DataSource {
+  std::string name;
+  std::size_t samples = 0;
+  std::size_t scenes = 0;
+};
+std::vector<DataSource> count_sources(const SampleSet& samples);
+
 enum class EvaluationKind { kFusion, kPredictions };
 
 struct Evaluation {
@@ -69,6 +79,9 @@ struct Evaluation {
   ScoreTable table;
   std::vector<GroupSummary> groups;  // "all", then the six regimes in kRegimeNames order
   std::vector<InputFile> inputs;
+  std::vector<DataSource> sources;  // where the samples came from, by name
+  // Collision warnings per variant, for samples with an ego future (none: !warnings.any()).
+  WarningEvaluation warnings;
 };
 
 // For every sample, the index of its record in `ids`; throws InputError on a

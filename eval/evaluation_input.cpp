@@ -70,6 +70,64 @@ void check_same_length(const Trajectory& a, const Trajectory& b, const char* wha
 
 }  // namespace
 
+// The optional fields collision warnings read (eval/warnings_offline.hpp);
+// false when `key` is none of them. A null value means "not given".
+static bool parse_warning_field(JsonCursor& c, const std::string& key, EvalSample& s) {
+  thread_local std::vector<double> pair;
+  auto two_numbers = [&](const char* field) {
+    c.numbers(field, pair);
+    if (pair.size() != 2) c.fail(std::string("field '") + field + "' must hold 2 numbers");
+  };
+  if (key == "agent") {
+    if (!c.peek_null()) s.agent = c.id_value("agent");
+    else c.skip_value();
+  } else if (key == "t") {
+    s.t = c.number_value("t");
+  } else if (key == "heading") {
+    if (!c.peek_null()) s.heading = c.number_value("heading");
+    else c.skip_value();
+  } else if (key == "size") {
+    if (c.peek_null()) {
+      c.skip_value();
+      return true;
+    }
+    two_numbers("size");
+    s.length = pair[0];
+    s.width = pair[1];
+  } else if (key == "ego_future") {
+    if (c.peek_null()) {
+      c.skip_value();
+      return true;
+    }
+    s.ego_future.emplace();
+    c.points("ego_future", *s.ego_future);
+  } else if (key == "ego") {
+    if (!c.peek_null()) s.ego = c.id_value("ego");
+    else c.skip_value();
+  } else if (key == "ego_now") {
+    if (c.peek_null()) {
+      c.skip_value();
+      return true;
+    }
+    two_numbers("ego_now");
+    s.ego_now = Point2(pair[0], pair[1]);
+  } else if (key == "ego_heading") {
+    if (!c.peek_null()) s.ego_heading = c.number_value("ego_heading");
+    else c.skip_value();
+  } else if (key == "ego_size") {
+    if (c.peek_null()) {
+      c.skip_value();
+      return true;
+    }
+    two_numbers("ego_size");
+    if (!(pair[0] > 0 && pair[1] > 0)) c.fail("field 'ego_size' must hold a positive length and width");
+    s.ego_size = std::array<double, 2>{pair[0], pair[1]};
+  } else {
+    return false;
+  }
+  return true;
+}
+
 EvalSample parse_eval_sample(std::string_view line) {
   JsonCursor c(line);
   EvalSample s;
@@ -91,6 +149,12 @@ EvalSample parse_eval_sample(std::string_view line) {
       if (!(s.dt > 0)) c.fail("field 'dt' must be positive");
     } else if (key == "regime" && !c.peek_null()) {
       s.regime = c.string_value("regime");
+    } else if (key == "source" && !c.peek_null()) {
+      s.source = c.string_value("source");
+    } else if (key == "scene" && !c.peek_null()) {
+      s.scene = c.string_value("scene");
+    } else if (parse_warning_field(c, key, s)) {
+      // read into s
     } else {
       c.skip_value();
     }
@@ -225,6 +289,14 @@ EvalSample eval_sample_from(const Sample& s) {
   e.history = s.history;
   e.future = s.future;
   e.regime = s.regime;
+  e.source = s.source;
+  e.scene = s.scene;
+  e.agent = s.agent;
+  e.t = s.t;
+  e.heading = s.heading;
+  e.length = s.length;
+  e.width = s.width;
+  e.ego_future = s.ego_future;
   return e;
 }
 

@@ -4,6 +4,7 @@
 // name "file:line: field". The fused records can equally come from the fusion
 // model run in-process: fill a FusedSet without a path.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,22 @@ namespace trajfuse {
 // fields (neighbours, map, ...) are skipped when reading.
 struct EvalSample {
   std::string id;
+  std::string source;  // "sumo", "nuscenes", "csv", ...; "" when the file has none
+  std::string scene;
   double dt = 0.5;
   std::vector<Point2> history;
   std::vector<Point2> future;
   std::string regime;  // "" when the file has none; then labelled from the truth
+  // For collision warnings (eval/warnings_offline.hpp); every one optional in the file.
+  std::string agent;
+  double t = 0.0;                                 // s, time of "now"
+  double heading = 0.0;                           // rad, the agent's heading now
+  double length = 0.0, width = 0.0;               // m, 0 = unknown
+  std::optional<std::vector<Point2>> ego_future;  // "ego_future", null = none
+  std::string ego;                                // "ego": the ego's id ("" = unnamed)
+  std::optional<Point2> ego_now;                  // "ego_now": [x, y]
+  std::optional<double> ego_heading;              // "ego_heading": rad
+  std::optional<std::array<double, 2>> ego_size;  // "ego_size": [length, width]
 };
 
 // kNumFusionCandidates (C_0 and C_1..C_5) comes from predictor/features.hpp.

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "eval/svg.hpp"
+#include "eval/warnings_report.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 
@@ -50,6 +51,19 @@ std::string inline_svg(const std::string& file_text) {
   return start == std::string::npos ? file_text : file_text.substr(start);
 }
 
+// "12 samples from sumo (3 scenes), 4 from nuscenes (1 scene)".
+std::string sources_line(const Evaluation& ev) {
+  if (ev.sources.empty()) return "no samples";
+  std::string s;
+  for (std::size_t i = 0; i < ev.sources.size(); ++i) {
+    const auto& d = ev.sources[i];
+    if (i > 0) s += ", ";
+    s += std::to_string(d.samples) + (i == 0 ? " samples from " : " from ") + d.name;
+    if (d.scenes > 0) s += " (" + std::to_string(d.scenes) + (d.scenes == 1 ? " scene)" : " scenes)");
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string report_markdown(const Evaluation& ev, const std::vector<Figure>& figures,
@@ -57,6 +71,7 @@ std::string report_markdown(const Evaluation& ev, const std::vector<Figure>& fig
   std::string s = "# trajfuse evaluation\n\n" + kind_sentence(ev) + "\n\n";
   s += "- " + provenance_line(metrics) + "\n";
   s += "- samples: " + std::to_string(ev.table.rows()) + "\n";
+  s += "- data: " + sources_line(ev) + "\n";
   for (const auto& f : ev.inputs) {
     s += "- input " + f.role + ": `" + (f.path.empty() ? std::string("<in-process>") : f.path) + "` (" +
          std::to_string(f.lines.size()) + " records, sha256 " + f.sha256.substr(0, 16) + "...)\n";
@@ -65,6 +80,12 @@ std::string report_markdown(const Evaluation& ev, const std::vector<Figure>& fig
   for (const auto& t : report_tables(ev, 0)) s += render_markdown_table(t);
   s += "## Per regime\n\n";
   for (const auto& t : regime_tables(ev)) s += render_markdown_table(t);
+  s += "## Collision warnings\n\n";
+  if (ev.warnings.any()) {
+    for (const auto& t : warning_tables(ev)) s += render_markdown_table(t);
+  } else {
+    s += warning_summary_line(ev) + "\n\n";
+  }
   s += "## Figures\n\n";
   for (const auto& f : figures) s += "![" + f.title + "](" + f.file + ")\n\n" + f.caption + "\n\n";
   s += "## Details per regime\n\n";
@@ -99,6 +120,7 @@ std::string report_html(const Evaluation& ev, const std::vector<Figure>& figures
   s += "<p>" + xml_escape(kind_sentence(ev)) + "</p>\n<ul>\n";
   s += "<li>" + xml_escape(provenance_line(metrics)) + "</li>\n";
   s += "<li>samples: " + std::to_string(ev.table.rows()) + "</li>\n";
+  s += "<li>data: " + xml_escape(sources_line(ev)) + "</li>\n";
   for (const auto& f : ev.inputs) {
     s += "<li>input " + xml_escape(f.role) + ": <code>" +
          xml_escape(f.path.empty() ? std::string("<in-process>") : f.path) + "</code> (" +
@@ -109,6 +131,12 @@ std::string report_html(const Evaluation& ev, const std::vector<Figure>& figures
   for (const auto& t : report_tables(ev, 0)) s += html_table(t);
   s += "<h2>Per regime</h2>\n";
   for (const auto& t : regime_tables(ev)) s += html_table(t);
+  s += "<h2>Collision warnings</h2>\n";
+  if (ev.warnings.any()) {
+    for (const auto& t : warning_tables(ev)) s += html_table(t);
+  } else {
+    s += "<p>" + xml_escape(warning_summary_line(ev)) + "</p>\n";
+  }
   s += "<h2>Figures</h2>\n";
   bool in_examples = false;
   for (const auto& f : figures) {

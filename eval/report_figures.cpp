@@ -10,6 +10,7 @@
 #include "eval/metrics.hpp"
 #include "eval/report.hpp"
 #include "eval/svg.hpp"
+#include "eval/warnings_report.hpp"
 #include "predictor/mode_candidates.hpp"
 
 namespace trajfuse {
@@ -248,6 +249,7 @@ std::vector<Figure> build_figures(const Evaluation& ev, const ReportInputs& in,
   figs.push_back(regime_bars(ev, "ade"));
   figs.push_back(regime_bars(ev, "fde"));
   figs.push_back(ade_cdf(ev, config));
+  if (auto lead = warning_lead_time_figure(ev)) figs.push_back(std::move(*lead));
   if (in.samples == nullptr) return figs;
   const auto picks = pick_examples(ev, config.examples_per_regime);
   for (int r = 0; r < kNumRegimes; ++r) {

@@ -127,6 +127,9 @@ nlohmann::ordered_json metrics_json(const Evaluation& ev, const EvalConfig& conf
   }
   j["inputs"] = std::move(inputs);
   j["samples"] = ev.table.rows();
+  ojson sources = ojson::array();
+  for (const auto& d : ev.sources) sources.push_back({{"source", d.name}, {"samples", d.samples}, {"scenes", d.scenes}});
+  j["sources"] = std::move(sources);
   j["predictors"] = ev.predictors;
   j["top_k"] = ev.top_k;
   j["miss_threshold"] = ev.miss_threshold;
@@ -142,6 +145,8 @@ nlohmann::ordered_json metrics_json(const Evaluation& ev, const EvalConfig& conf
     groups[g.name] = std::move(gj);
   }
   j["groups"] = std::move(groups);
+  // Collision warnings (docs/evaluation.md): null when no sample has an ego future.
+  j["warnings"] = ev.warnings.any() ? warning_evaluation_to_json(ev.warnings) : ojson(nullptr);
   return j;
 }
 

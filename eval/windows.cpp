@@ -179,6 +179,40 @@ class SceneWindows {
     return regime;
   }
 
+ public:
+  // The online sample of track `index` at `t` (build_live_samples); false
+  // when the track has no point at the observation time.
+  bool make_live_sample(int index, std::int64_t t, Sample& s) const {
+    const Track& tr = track(index);
+    const std::int64_t t_obs = t - latency_ms_;
+    const int now = find_point(tr, t_obs);
+    if (now < 0) return false;
+    std::array<int, kMaxSteps> hist{};
+    int n = 0;
+    for (int k = 0; k < c_.history; ++k) {
+      const int idx = find_point(tr, t_obs - k * dt_ms_);
+      if (idx < 0) break;
+      hist[n++] = idx;
+    }
+    const TrackPoint& p_now = tr.points[static_cast<std::size_t>(now)];
+    s = Sample{};
+    s.id = sample_id(tr.scene, tr.agent, t);
+    s.source = tr.source;
+    s.scene = tr.scene;
+    s.agent = tr.agent;
+    s.t = static_cast<double>(t) / 1000.0;
+    s.dt = c_.dt;
+    for (int k = n - 1; k >= 0; --k) s.history.push_back(observed(index, hist[k]));
+    s.heading = heading_or_derived(tr, now, c_.regime.min_heading_step);
+    s.length = p_now.length.value_or(0.0);
+    s.width = p_now.width.value_or(0.0);
+    add_neighbors(index, p_now, t_obs, s);
+    if (ctx_.map != nullptr) s.map = ctx_.map->lanes_ahead(p_now);
+    return true;
+  }
+
+ private:
+
   void add_neighbors(int self, const TrackPoint& p_now, std::int64_t t_obs, Sample& s) const {
     const auto it = at_time_.find(t_obs);
     if (it == at_time_.end()) return;
@@ -327,6 +361,22 @@ std::vector<Sample> build_samples(const TrackSet& tracks, const WindowConfig& co
                                   const WindowContext& context) {
   std::vector<Sample> out;
   build_windows(tracks, config, context, [&](const Sample& s) { out.push_back(s); });
+  return out;
+}
+
+std::vector<Sample> build_live_samples(const TrackSet& tracks, std::int64_t t_ms,
+                                       const std::vector<std::string>& agents, const WindowConfig& config,
+                                       const WindowContext& context) {
+  std::vector<Sample> out;
+  if (tracks.empty()) return out;
+  std::map<std::string, int> index;
+  for (std::size_t i = 0; i < tracks.size(); ++i) index.emplace(tracks[i].agent, static_cast<int>(i));
+  const SceneWindows scene(tracks, 0, tracks.size(), config, context);
+  Sample s;
+  for (const auto& agent : agents) {
+    const auto it = index.find(agent);
+    if (it != index.end() && scene.make_live_sample(it->second, t_ms, s)) out.push_back(std::move(s));
+  }
   return out;
 }
 

@@ -80,6 +80,17 @@ WindowStats build_windows(const TrackSet& tracks, const WindowConfig& config,
 std::vector<Sample> build_samples(const TrackSet& tracks, const WindowConfig& config,
                                   const WindowContext& context = {});
 
+// Online (the closed loop): what a predictor sees of `agents` (track agent
+// ids) at `t_ms`, from tracks recorded up to then: the same history,
+// perception, neighbours and map as build_windows, but the history holds the
+// consecutive points (dt apart) ending at t_ms - latency, from 1 up to
+// `config.history` of them, and there is no future, regime or ego future.
+// Agents without a point at t_ms - latency are left out; order follows `agents`.
+// Tracks must be of one scene and sorted by time.
+std::vector<Sample> build_live_samples(const TrackSet& tracks, std::int64_t t_ms,
+                                       const std::vector<std::string>& agents, const WindowConfig& config,
+                                       const WindowContext& context);
+
 // The positions a perception stack would report for `track` (same length as
 // its points): truth + N(0, sigma^2) per axis, with dropped observations
 // repeating the previous reported one (the first point is never dropped).

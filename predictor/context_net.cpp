@@ -46,11 +46,19 @@ ContextNetConfig config_from_node(const YAML::Node& node, const std::string& nam
   enc.read("horizon", c.encoder.horizon);
   enc.read("dt", c.encoder.dt);
   enc.read("min_heading_step", c.encoder.min_heading_step);
+  enc.read("rest_speed", c.encoder.rest_speed);
   enc.read("max_neighbors", c.encoder.max_neighbors);
   enc.read("neighbor_radius", c.encoder.neighbor_radius);
+  enc.read("corridor_half_width", c.encoder.corridor_half_width);
+  enc.read("side_lane_width", c.encoder.side_lane_width);
+  enc.read("interaction_range", c.encoder.interaction_range);
+  enc.read("max_heading_difference", c.encoder.max_heading_difference);
+  enc.read("min_gap", c.encoder.min_gap);
+  enc.read("max_closing_rate", c.encoder.max_closing_rate);
   enc.read("max_lanes", c.encoder.max_lanes);
   enc.read("lane_points", c.encoder.lane_points);
   enc.read("use_neighbors", c.encoder.use_neighbors);
+  enc.read("use_interactions", c.encoder.use_interactions);
   enc.read("use_map", c.encoder.use_map);
   enc.read("use_ego", c.encoder.use_ego);
   enc.finish();
@@ -58,6 +66,7 @@ ContextNetConfig config_from_node(const YAML::Node& node, const std::string& nam
   net.read("modes", c.modes);
   net.read("hidden", c.hidden);
   net.read("offset_scale", c.offset_scale);
+  net.read("rest_gate", c.rest_gate);
   net.read("std_floor", c.std_floor);
   net.finish();
   YamlMap tr = root.child("training");
@@ -89,7 +98,7 @@ ContextNetConfig context_net_config_from_yaml(const std::string& text, const std
 nlohmann::ordered_json context_net_config_to_json(const ContextNetConfig& c) {
   nlohmann::ordered_json j;
   j["encoder"] = context_encoder_config_to_json(c.encoder);
-  j["network"] = {{"modes", c.modes}, {"hidden", c.hidden}, {"offset_scale", c.offset_scale},
+  j["network"] = {{"modes", c.modes}, {"hidden", c.hidden}, {"offset_scale", c.offset_scale}, {"rest_gate", c.rest_gate},
                   {"std_floor", c.std_floor}};
   j["training"] = {{"smooth_l1_beta", c.smooth_l1_beta}, {"l_cls", c.l_cls},
                    {"learning_rate", c.adam.learning_rate}, {"beta1", c.adam.beta1},
@@ -108,6 +117,7 @@ struct EncodedSet {
   Eigen::MatrixXd cv;        // 2T x N, constant-velocity reference (agent frame)
   Eigen::MatrixXd truth;     // 2T x N, future in the agent frame (empty without truth)
   std::vector<FrameTransform> frames;
+  std::vector<char> rest;    // at_rest per sample (the rest gate)
 };
 
 EncodedSet encode_all(std::span<const Sample> samples, const ContextEncoderConfig& c, bool with_truth) {
@@ -118,6 +128,7 @@ EncodedSet encode_all(std::span<const Sample> samples, const ContextEncoderConfi
   e.cv.resize(2 * T, N);
   if (with_truth) e.truth.resize(2 * T, N);
   e.frames.resize(samples.size());
+  e.rest.resize(samples.size());
   Trajectory cv;
   for (Eigen::Index i = 0; i < N; ++i) {
     const Sample& s = samples[i];
@@ -127,6 +138,7 @@ EncodedSet encode_all(std::span<const Sample> samples, const ContextEncoderConfi
                        std::to_string(T));
     }
     e.frames[i] = agent_frame(s, c.min_heading_step);
+    e.rest[i] = at_rest(s, c) ? 1 : 0;
     encode_context(s, c, e.frames[i], std::span<double>(e.features.col(i).data(), F));
     cv_reference(s, e.frames[i], T, cv);
     for (int t = 0; t < T; ++t) {
@@ -171,12 +183,18 @@ Scores score(const DenseNetwork<float>& net, const Eigen::MatrixXf& x, const Enc
       for (int k = 1; k < K; ++k) {
         if (out(K * 2 * T + k, b) > out(K * 2 * T + best, b)) best = k;
       }
+      // The rest gate: the most probable mode of an agent at rest stands
+      // still, i.e. stays at the agent frame's origin.
+      const bool gated = c.rest_gate && e.rest[i];
       double min_ade = INFINITY;
       for (int k = 0; k < K; ++k) {
         double ade = 0, fde = 0;
+        const bool still = gated && k == best;
         for (int t = 0; t < T; ++t) {
-          const double dx = e.cv(2 * t, i) + c.offset_scale * out(k * 2 * T + 2 * t, b) - e.truth(2 * t, i);
-          const double dy = e.cv(2 * t + 1, i) + c.offset_scale * out(k * 2 * T + 2 * t + 1, b) - e.truth(2 * t + 1, i);
+          const double px = still ? 0.0 : e.cv(2 * t, i) + c.offset_scale * out(k * 2 * T + 2 * t, b);
+          const double py = still ? 0.0 : e.cv(2 * t + 1, i) + c.offset_scale * out(k * 2 * T + 2 * t + 1, b);
+          const double dx = px - e.truth(2 * t, i);
+          const double dy = py - e.truth(2 * t + 1, i);
           const double d = std::sqrt(dx * dx + dy * dy);
           ade += d / T;
           if (t == T - 1) fde = d;
@@ -419,6 +437,7 @@ void ContextNetPredictor::predict(std::span<const Sample> agents, int horizon, s
   features_.resize(static_cast<std::size_t>(F));
   std::vector<FrameTransform> frames(agents.size());
   std::vector<Trajectory> cvs(agents.size());
+  rest_.assign(agents.size(), false);
   for (Eigen::Index i = 0; i < N; ++i) {
     const Sample& s = agents[i];
     if (s.history.empty()) throw InputError("sample '" + s.id + "' has an empty history");
@@ -427,6 +446,7 @@ void ContextNetPredictor::predict(std::span<const Sample> agents, int horizon, s
     model_.stats.standardize(features_);
     for (int f = 0; f < F; ++f) inputs_(f, i) = static_cast<float>(features_[f]);
     cv_reference(s, frames[i], T, cvs[i]);
+    rest_[static_cast<std::size_t>(i)] = c.rest_gate && at_rest(s, c.encoder);
   }
   out.resize(agents.size());
   if (N == 0) return;
@@ -448,6 +468,10 @@ void ContextNetPredictor::predict(std::span<const Sample> agents, int horizon, s
                            cvs[i](t, 1) + c.offset_scale * raw(k * 2 * T + 2 * t + 1, i));
         p.modes[k].row(t) = frames[i].to_world(local).transpose();
       }
+    }
+    if (rest_[static_cast<std::size_t>(i)]) {
+      Trajectory& still = p.modes[static_cast<std::size_t>(&p.most_probable() - p.modes.data())];
+      for (int t = 0; t < T; ++t) still.row(t) = agents[i].history.back().transpose();
     }
   }
 }

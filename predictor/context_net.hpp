@@ -21,6 +21,10 @@ struct ContextNetConfig {
   int modes = 5;                       // K
   std::vector<int> hidden = {128, 128};
   double offset_scale = 1.0;           // m per network output unit
+  // An agent at rest (present speed < encoder.rest_speed) gets standing still
+  // as its most probable mode; the other modes keep the network's output, so
+  // a start stays among the K (docs/baselines.md: chosen by measurement).
+  bool rest_gate = true;
   double std_floor = 1e-6;
   // Training.
   double smooth_l1_beta = 1.0;         // m
@@ -66,7 +70,9 @@ struct ContextNetModel {
   nlohmann::ordered_json provenance = nlohmann::ordered_json::object();
 };
 
-inline constexpr const char* kContextNetCheckpointFormat = "trajfuse.context-net-checkpoint/1";
+// /2: the encoder gained the target's acceleration and at-rest flag and the
+// interaction slots (issue #5); /1 checkpoints must be retrained.
+inline constexpr const char* kContextNetCheckpointFormat = "trajfuse.context-net-checkpoint/2";
 
 // Trains on `train`, keeps the epoch with the lowest held-out ADE of the most
 // probable mode. Samples need `history` points of history and `horizon` of
@@ -94,6 +100,7 @@ class ContextNetPredictor final : public Predictor {
   DenseWorkspace<float> workspace_;
   Eigen::MatrixXf inputs_;
   std::vector<double> features_;
+  std::vector<bool> rest_;  // per agent of the tick: the rest gate applies
 };
 
 }  // namespace trajfuse

@@ -1,11 +1,14 @@
 #include "sim/process.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <deque>
 #include <cstring>
 #include <cstdio>
 #include <fstream>
@@ -86,6 +89,80 @@ ScopedOutputCapture::~ScopedOutputCapture() {
   ::dup2(saved_err_, STDERR_FILENO);
   ::close(saved_out_);
   ::close(saved_err_);
+}
+
+ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) {
+  // Everything the child touches is prepared before fork(): after it only
+  // async-signal-safe calls are allowed.
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw RuntimeFailure("cannot start '" + argv[0] + "': " + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
+    const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    const int null_in = ::open("/dev/null", O_RDONLY);
+    if (log >= 0) {
+      ::dup2(log, STDOUT_FILENO);
+      ::dup2(log, STDERR_FILENO);
+    }
+    if (null_in >= 0) ::dup2(null_in, STDIN_FILENO);
+    ::execv(args[0], args.data());
+    const char msg[] = "cannot execute the program\n";
+    [[maybe_unused]] const auto w = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // also here, so kill_group() works before the child ran
+  pid_ = pid;
+}
+
+ChildProcess::~ChildProcess() {
+  if (pid_ < 0 || ended_) return;
+  kill_group(SIGKILL);
+  int status = 0;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+bool ChildProcess::poll() {
+  if (ended_) return true;
+  int status = 0;
+  const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+  if (r == 0 || (r < 0 && errno == EINTR)) return false;
+  ended_ = true;
+  if (r < 0) {
+    exit_code_ = 128;
+  } else if (WIFEXITED(status)) {
+    exit_code_ = WEXITSTATUS(status);
+  } else {
+    exit_code_ = 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  }
+  // Whatever the job left running in its group (a tool it started) goes with it.
+  ::kill(-pid_, SIGKILL);
+  return true;
+}
+
+void ChildProcess::kill_group(int signal) {
+  if (pid_ > 0 && !ended_) ::kill(-pid_, signal);
+}
+
+std::string tail_lines(const std::string& path, int count) {
+  std::ifstream in(path);
+  std::deque<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    lines.push_back(line);
+    if (static_cast<int>(lines.size()) > count) lines.pop_front();
+  }
+  std::string out;
+  for (const auto& l : lines) out += (out.empty() ? "" : "\n") + l;
+  return out;
 }
 
 }  // namespace trajfuse::sim

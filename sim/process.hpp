@@ -28,4 +28,33 @@ class ScopedOutputCapture {
   int saved_err_ = -1;
 };
 
+// A child in a process group of its own, stdout and stderr sent to a log file,
+// stdin from /dev/null, for callers that run several at once and poll them (the
+// sweep runner). It is killed when the parent dies (PR_SET_PDEATHSIG), so a
+// killed sweep leaves no job running; kill_group() also reaches its children.
+class ChildProcess {
+ public:
+  // Runs argv[0] (a path) without a shell. Throws RuntimeFailure when it cannot fork.
+  ChildProcess(const std::vector<std::string>& argv, const std::string& log_path);
+  ~ChildProcess();  // SIGKILLs the group and reaps the child if it still runs
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  // True once the child has ended (then exit_code() is valid). Never blocks.
+  bool poll();
+  // Sends `signal` to the child's whole process group.
+  void kill_group(int signal);
+  // The exit status, or 128 + the signal that ended it.
+  int exit_code() const { return exit_code_; }
+  int pid() const { return pid_; }
+
+ private:
+  int pid_ = -1;
+  int exit_code_ = -1;
+  bool ended_ = false;
+};
+
+// The last `count` non-empty lines of a file, joined by newlines ("" when unreadable).
+std::string tail_lines(const std::string& path, int count);
+
 }  // namespace trajfuse::sim

@@ -27,6 +27,12 @@ class Recorder {
   // Records every vehicle in `ids` (the vehicles on the road now) at `t_ms`.
   void record(const SumoSession& session, std::int64_t t_ms, const std::vector<std::string>& ids);
 
+  // The track a vehicle's points go to now (the closed loop reads the live
+  // histories from it); null for a vehicle never recorded.
+  const Track* current_track(const std::string& vehicle) const {
+    const auto it = active_.find(vehicle);
+    return it == active_.end() ? nullptr : &tracks_[it->second.track];
+  }
   std::size_t vehicles_seen() const { return active_.size(); }
   std::size_t points() const { return points_; }
   // All tracks, sorted (sort_tracks). The recorder is empty afterwards.

@@ -35,33 +35,25 @@ std::string join(const std::vector<std::string>& v) {
   return out;
 }
 
-// Inserts the ego once its departure time has come.
-class EgoInserter {
- public:
-  EgoInserter(const Scenario& s, const SumoInputs& in) {
-    if (!s.ego || !s.ego->depart) return;
-    id_ = s.ego->id;
-    depart_ms_ = ms(*s.ego->depart);
-    route_ = s.ego->route.empty() ? in.main_route : s.ego->route;
-    type_ = !s.ego->type.empty() ? s.ego->type : (!in.car_type.empty() ? in.car_type : "DEFAULT_VEHTYPE");
-  }
-  void update(const SumoSession& session, std::int64_t t_ms) {
-    if (id_.empty() || done_ || t_ms < depart_ms_) return;
-    session.call(id_, "inserting the ego", [&] {
-      libsumo::Route::add("trajfuse_ego_route", route_);
-      libsumo::Vehicle::add(id_, "trajfuse_ego_route", type_, "now", "best", "base", "max");
-    });
-    done_ = true;
-  }
-
- private:
-  std::string id_, type_;
-  std::vector<std::string> route_;
-  std::int64_t depart_ms_ = 0;
-  bool done_ = false;
-};
-
 }  // namespace
+
+EgoInserter::EgoInserter(const Scenario& s, const SumoInputs& in) {
+  if (!s.ego || !s.ego->depart) return;
+  id_ = s.ego->id;
+  depart_ms_ = ms(*s.ego->depart);
+  route_ = s.ego->route.empty() ? in.main_route : s.ego->route;
+  type_ = !s.ego->type.empty() ? s.ego->type : (!in.car_type.empty() ? in.car_type : "DEFAULT_VEHTYPE");
+}
+
+bool EgoInserter::update(const SumoSession& session, std::int64_t t_ms) {
+  if (id_.empty() || done_ || t_ms < depart_ms_) return false;
+  session.call(id_, "inserting the ego", [&] {
+    libsumo::Route::add("trajfuse_ego_route", route_);
+    libsumo::Vehicle::add(id_, "trajfuse_ego_route", type_, "now", "best", "base", "max");
+  });
+  done_ = true;
+  return true;
+}
 
 std::vector<std::string> sumo_options(const Scenario& s, const SimConfig& config, const SumoInputs& in,
                                       std::uint64_t seed, const std::string& log_path) {

@@ -12,6 +12,7 @@
 #include "sim/compiler.hpp"
 #include "sim/lane_graph.hpp"
 #include "sim/scenario.hpp"
+#include "sim/session.hpp"
 #include "sim/sim_config.hpp"
 
 namespace trajfuse::sim {
@@ -48,6 +49,21 @@ struct RunResult {
   nlohmann::ordered_json stressors;  // events started per kind
   double compile_seconds = 0.0;
   double simulate_seconds = 0.0;
+};
+
+// Inserts the scenario's ego (`ego:` with `depart`) once its departure time
+// has come, on its route (default: the family's main route).
+class EgoInserter {
+ public:
+  EgoInserter(const Scenario& s, const SumoInputs& in);
+  // Call before every step; true on the step it inserts the ego.
+  bool update(const SumoSession& session, std::int64_t t_ms);
+
+ private:
+  std::string id_, type_;
+  std::vector<std::string> route_;
+  std::int64_t depart_ms_ = 0;
+  bool done_ = false;
 };
 
 // The sumo options for a run (without the program name).

@@ -273,6 +273,26 @@ void validate_scenario(const Scenario& s, const std::string& where) {
   event_common("stressors.right_of_way_violations", row.rate, row.vehicle_share);
   positive("stressors.right_of_way_violations.approach_distance", row.approach_distance);
   positive("stressors.right_of_way_violations.duration", row.duration);
+  for (std::size_t i = 0; i < st.ego_events.size(); ++i) {
+    const EgoEvent& e = st.ego_events[i];
+    const std::string k = "stressors.ego_events[" + std::to_string(i) + "]";
+    if (!s.ego) bad(k, "needs an ego (key 'ego')");
+    if (e.kind != "cut_in" && e.kind != "red_light_runner") {
+      bad(k + ".kind", "must be cut_in or red_light_runner");
+    }
+    if (!(e.at >= 0)) bad(k + ".at", "must be >= 0");
+    if (e.side != "left" && e.side != "right") bad(k + ".side", "must be left or right");
+    if (!(e.behind >= 0)) bad(k + ".behind", "must be >= 0");
+    if (!(e.gap >= 0)) bad(k + ".gap", "must be >= 0");
+    positive(k + ".lane_change_duration", e.lane_change_duration);
+    if (!(e.brake_decel >= 0 && e.brake_decel <= 9.0)) bad(k + ".brake_decel", "must be in [0, 9]");
+    if (!(e.brake_delay >= 0)) bad(k + ".brake_delay", "must be >= 0");
+    positive(k + ".brake_duration", e.brake_duration);
+    positive(k + ".trigger_distance", e.trigger_distance);
+    if (e.kind == "red_light_runner" && e.route.size() < 2) {
+      bad(k + ".route", "needs the crossing approach edge and at least one edge after the junction");
+    }
+  }
 
   s.perception.validate(where);
 

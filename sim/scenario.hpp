@@ -12,6 +12,10 @@
 
 #include "eval/windows.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace trajfuse::sim {
 
 enum class Family { kHighway, kStopAndGo, kOnrampMerge, kUrbanGrid, kCurves, kRoundabout, kSumo };
@@ -182,6 +186,35 @@ struct AssertiveLaneChanges {
   double min_gap = 1.0;
 };
 
+// A scripted event aimed at the ego (closed loop, docs/scenarios.md
+// "Conflict scenarios"): the harness adds the intruding vehicle itself, so
+// the conflict happens on every seed. Needs an ego.
+struct EgoEvent {
+  std::string kind = "cut_in";  // cut_in | red_light_runner
+  double at = 10.0;             // s after the ego entered the network (earliest start)
+  // cut_in: an intruder enters the lane beside the ego (`side`: left or
+  // right, the other one if that does not exist) `behind` m behind it,
+  // overtakes `speed_delta` m/s faster, and when its rear is `gap` m ahead of
+  // the ego's front changes into the ego's lane over `lane_change_duration`
+  // s at the ego's speed plus `cut_speed_delta`; `brake_delay` s after that
+  // it brakes at `brake_decel` m/s^2 (0 = never) for `brake_duration` s.
+  std::string side = "left";
+  double behind = 15.0;
+  double speed_delta = 4.0;
+  double gap = 4.0;
+  double lane_change_duration = 1.5;
+  double cut_speed_delta = 0.0;
+  double brake_decel = 0.0;
+  double brake_delay = 0.0;
+  double brake_duration = 3.0;
+  // red_light_runner: once the ego is `trigger_distance` m from the end of
+  // its lane and has green, a vehicle is added on `route` (first edge: the
+  // crossing approach), placed to reach the end of that edge when the ego
+  // reaches the end of its lane, and ignores its red light and right of way.
+  std::vector<std::string> route;
+  double trigger_distance = 60.0;
+};
+
 struct Stressors {
   DriverImperfection drivers;
   AssertiveLaneChanges assertive_lane_changes;
@@ -189,6 +222,7 @@ struct Stressors {
   AccelerationBursts acceleration_bursts;
   CutIns cut_ins;
   RightOfWayViolations right_of_way_violations;
+  std::vector<EgoEvent> ego_events;  // closed-loop conflict scenarios; empty elsewhere
 };
 
 struct Collisions {
@@ -232,6 +266,8 @@ Scenario default_scenario(Family family);
 Scenario load_scenario(const std::string& path);
 Scenario scenario_from_yaml(const std::string& text, const std::string& name,
                             const std::string& base_dir);
+// The same from an already parsed document (scenario overrides patch it first).
+Scenario scenario_from_node(const YAML::Node& node, const std::string& name, const std::string& base_dir);
 
 // An existing SUMO scenario given on the command line.
 Scenario external_scenario(const std::string& name, ExternalScenario files);

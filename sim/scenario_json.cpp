@@ -113,6 +113,19 @@ Json stressors_json(const Stressors& st) {
                                   {"vehicle_share", row.vehicle_share},
                                   {"approach_distance", row.approach_distance},
                                   {"duration", row.duration}};
+  // Written only when present, so the scenarios without them hash as before.
+  if (!st.ego_events.empty()) {
+    Json events = Json::array();
+    for (const auto& e : st.ego_events) {
+      events.push_back({{"kind", e.kind}, {"at", e.at}, {"side", e.side}, {"behind", e.behind},
+                        {"speed_delta", e.speed_delta}, {"gap", e.gap},
+                        {"lane_change_duration", e.lane_change_duration}, {"cut_speed_delta", e.cut_speed_delta},
+                        {"brake_decel", e.brake_decel}, {"brake_delay", e.brake_delay},
+                        {"brake_duration", e.brake_duration}, {"route", e.route},
+                        {"trigger_distance", e.trigger_distance}});
+    }
+    j["ego_events"] = events;
+  }
   return j;
 }
 

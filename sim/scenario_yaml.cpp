@@ -166,6 +166,29 @@ void read_stressors(YamlMap m, Stressors& st) {
     r.read("duration", row.duration);
     r.finish();
   }
+  if (m.has("ego_events")) {
+    const YAML::Node list = m.raw("ego_events");
+    if (!list.IsNull() && !list.IsSequence()) m.fail("ego_events", "must be a list of events");
+    for (std::size_t i = 0; list.IsSequence() && i < list.size(); ++i) {
+      YamlMap e(list[i], m.file(), m.key_path("ego_events") + "[" + std::to_string(i) + "]");
+      EgoEvent ev;
+      e.read("kind", ev.kind);
+      e.read("at", ev.at);
+      e.read("side", ev.side);
+      e.read("behind", ev.behind);
+      e.read("speed_delta", ev.speed_delta);
+      e.read("gap", ev.gap);
+      e.read("lane_change_duration", ev.lane_change_duration);
+      e.read("cut_speed_delta", ev.cut_speed_delta);
+      e.read("brake_decel", ev.brake_decel);
+      e.read("brake_delay", ev.brake_delay);
+      e.read("brake_duration", ev.brake_duration);
+      e.read("route", ev.route);
+      e.read("trigger_distance", ev.trigger_distance);
+      e.finish();
+      st.ego_events.push_back(std::move(ev));
+    }
+  }
   m.finish();
 }
 
@@ -269,6 +292,10 @@ Scenario load_scenario(const std::string& path) {
 
 Scenario scenario_from_yaml(const std::string& text, const std::string& name, const std::string& base_dir) {
   return from_node(load_yaml_text(text, name), name, base_dir);
+}
+
+Scenario scenario_from_node(const YAML::Node& node, const std::string& name, const std::string& base_dir) {
+  return from_node(node, name, base_dir);
 }
 
 }  // namespace trajfuse::sim

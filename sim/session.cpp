@@ -83,6 +83,15 @@ void SumoSession::step() {
   time_ms_ = current_ms();
 }
 
+void SumoSession::save_state(const std::string& path) const {
+  call("", "saving the simulation state", [&] { libsumo::Simulation::saveState(path); });
+}
+
+void SumoSession::load_state(const std::string& path) {
+  call("", "loading the simulation state", [&] { libsumo::Simulation::loadState(path); });
+  time_ms_ = current_ms();
+}
+
 std::string SumoSession::context(const std::string& vehicle, const std::string& message) const {
   const std::string v = vehicle.empty() ? vehicle_in_message(message) : vehicle;
   char t[64];

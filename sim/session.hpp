@@ -30,6 +30,10 @@ class SumoSession {
   // Simulation time in integer milliseconds (updated by step()).
   std::int64_t time_ms() const { return time_ms_; }
   double step_length() const { return step_length_; }
+  // libsumo saveState / loadState (the closed loop's look-ahead oracle);
+  // loading puts time_ms() back to the saved time.
+  void save_state(const std::string& path) const;
+  void load_state(const std::string& path);
   // Closes libsumo; idempotent. The destructor calls it too.
   void close();
   bool is_open() const { return open_; }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace trajfuse::sim {
 
@@ -202,6 +203,251 @@ nlohmann::ordered_json StressorEngine::counts_json() const {
   for (int k = 0; k < kNumKinds; ++k) j[kKindNames[k]] = started_[k];
   j["vehicles_with_driver_parameters"] = adjusted_;
   return j;
+}
+
+}  // namespace trajfuse::sim
+
+// ---- Scripted events aimed at the ego -------------------------------------
+
+namespace trajfuse::sim {
+
+namespace {
+
+// SUMO's default lane-change mode (1621), restored when an intruder is released.
+constexpr int kLaneChangeModeDefault = 0b011001010101;
+// No lane changes of its own while the script drives the intruder.
+constexpr int kLaneChangeModeNone = 0;
+// Give up on an intruder that never reached its cut-in gap.
+constexpr std::int64_t kApproachTimeoutMs = 30000;
+// A red-light runner holds its speed this long, well past the junction.
+constexpr std::int64_t kRunnerHoldMs = 15000;
+
+std::string number(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+}  // namespace
+
+EgoEventEngine::EgoEventEngine(std::vector<EgoEvent> events, std::string ego, std::string vehicle_type)
+    : ego_(std::move(ego)), type_(vehicle_type.empty() ? "DEFAULT_VEHTYPE" : std::move(vehicle_type)) {
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    State st;
+    st.event = std::move(events[i]);
+    st.id = ego_ + "_conflict_" + std::to_string(i);
+    events_.push_back(std::move(st));
+  }
+}
+
+void EgoEventEngine::on_departed(const std::vector<std::string>& departed) {
+  for (State& e : events_) {
+    if (e.phase != Phase::inserted) continue;
+    if (std::find(departed.begin(), departed.end(), e.id) != departed.end()) {
+      e.phase = e.event.kind == "cut_in" ? Phase::approaching : Phase::running;
+      e.phase_ms = -1;  // set on the next step
+    }
+  }
+}
+
+void EgoEventEngine::on_removed(const std::vector<std::string>& removed) {
+  for (State& e : events_) {
+    if (e.phase == Phase::waiting || e.phase == Phase::done) continue;
+    if (std::find(removed.begin(), removed.end(), e.id) != removed.end()) e.phase = Phase::done;
+  }
+}
+
+void EgoEventEngine::release(const SumoSession& session, State& e) const {
+  session.call(e.id, "ending a scripted ego event", [&] {
+    Vehicle::setSpeed(e.id, -1.0);
+    Vehicle::setSpeedMode(e.id, kSpeedModeDefault);
+    Vehicle::setLaneChangeMode(e.id, kLaneChangeModeDefault);
+  });
+  e.phase = Phase::done;
+}
+
+void EgoEventEngine::reapply(const SumoSession& session) const {
+  for (const State& e : events_) {
+    session.call(e.id, "restoring a scripted ego event", [&] {
+      switch (e.phase) {
+        case Phase::approaching:
+          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
+          break;
+        case Phase::cutting:
+          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeCutIn);
+          break;
+        case Phase::braking:
+          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
+          Vehicle::setSpeedMode(e.id, kSpeedModeNoDecelLimit);
+          break;
+        case Phase::running:
+          Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay);
+          break;
+        default:
+          break;
+      }
+    });
+  }
+}
+
+void EgoEventEngine::on_step(const SumoSession& session, std::int64_t t_ms, std::int64_t ego_depart_ms,
+                             bool ego_present) {
+  const std::int64_t step_ms = ms(session.step_length());
+  for (State& e : events_) {
+    if (e.phase == Phase::done) continue;
+    if (e.phase == Phase::waiting) {
+      if (!ego_present || ego_depart_ms < 0 || t_ms < ego_depart_ms + ms(e.event.at)) continue;
+    }
+    if (e.event.kind == "cut_in") {
+      step_cut_in(session, e, t_ms, step_ms);
+    } else {
+      step_runner(session, e, t_ms, step_ms);
+    }
+  }
+}
+
+void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms) {
+  const EgoEvent& ev = e.event;
+  session.call(e.id, "scripting a cut-in in front of the ego", [&] {
+    switch (e.phase) {
+      case Phase::waiting: {
+        const std::string lane = Vehicle::getLaneID(ego_);
+        if (internal_lane(lane)) return;
+        const std::string edge = Vehicle::getRoadID(ego_);
+        const int lanes = libsumo::Edge::getLaneNumber(edge);
+        const int index = Vehicle::getLaneIndex(ego_);
+        const int first = ev.side == "left" ? index + 1 : index - 1;
+        const int second = ev.side == "left" ? index - 1 : index + 1;
+        const int from = first >= 0 && first < lanes ? first : (second >= 0 && second < lanes ? second : -1);
+        if (from < 0) {  // a one-lane road: nowhere to come from
+          ++skipped_;
+          e.phase = Phase::done;
+          return;
+        }
+        const auto route = Vehicle::getRoute(ego_);
+        const int at = Vehicle::getRouteIndex(ego_);
+        const std::vector<std::string> rest(route.begin() + std::max(at, 0), route.end());
+        libsumo::Route::add(e.id + "_route", rest);
+        const double pos = std::max(0.0, Vehicle::getLanePosition(ego_) - ev.behind);
+        const double v = Vehicle::getSpeed(ego_) + ev.speed_delta;
+        Vehicle::add(e.id, e.id + "_route", type_, "now", std::to_string(from), number(pos), number(std::max(0.0, v)));
+        e.target_lane = index;
+        e.phase = Phase::inserted;
+        e.phase_ms = t_ms;
+        ++started_cut_ins_;
+        return;
+      }
+      case Phase::inserted:
+        return;  // waits for its departure (on_departed)
+      case Phase::approaching: {
+        if (e.phase_ms < 0) {
+          e.phase_ms = t_ms;
+          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
+        }
+        const double v_ego = Vehicle::getSpeed(ego_);
+        Vehicle::setSpeed(e.id, v_ego + ev.speed_delta);
+        if (Vehicle::getRoadID(e.id) == Vehicle::getRoadID(ego_) && !internal_lane(Vehicle::getLaneID(ego_))) {
+          const double gap = Vehicle::getLanePosition(e.id) - Vehicle::getLength(e.id) - Vehicle::getLanePosition(ego_);
+          if (gap >= ev.gap) {
+            e.target_lane = Vehicle::getLaneIndex(ego_);
+            e.speed = std::max(0.0, v_ego + ev.cut_speed_delta);
+            Vehicle::setLaneChangeMode(e.id, kLaneChangeModeCutIn);
+            Vehicle::changeLane(e.id, e.target_lane, ev.lane_change_duration);
+            Vehicle::setSpeed(e.id, e.speed);
+            e.phase = Phase::cutting;
+            e.phase_ms = t_ms;
+            return;
+          }
+        }
+        if (t_ms - e.phase_ms > kApproachTimeoutMs) release(session, e);
+        return;
+      }
+      case Phase::cutting: {
+        if (ev.brake_decel > 0 && t_ms >= e.phase_ms + ms(ev.brake_delay)) {
+          e.speed = Vehicle::getSpeed(e.id);
+          Vehicle::setSpeedMode(e.id, kSpeedModeNoDecelLimit);
+          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
+          e.phase = Phase::braking;
+          e.phase_ms = t_ms;
+          Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.brake_decel * static_cast<double>(step_ms) / 1000.0));
+          return;
+        }
+        if (ev.brake_decel <= 0 && t_ms >= e.phase_ms + ms(ev.lane_change_duration + ev.brake_duration)) {
+          release(session, e);
+          return;
+        }
+        Vehicle::setSpeed(e.id, e.speed);
+        return;
+      }
+      case Phase::braking: {
+        if (t_ms >= e.phase_ms + ms(ev.brake_duration)) {
+          release(session, e);
+          return;
+        }
+        // setSpeed commands the coming step, so aim at t + step.
+        const double elapsed = static_cast<double>(t_ms + step_ms - e.phase_ms) / 1000.0;
+        Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.brake_decel * elapsed));
+        return;
+      }
+      default:
+        return;
+    }
+  });
+}
+
+void EgoEventEngine::step_runner(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms) {
+  (void)step_ms;
+  const EgoEvent& ev = e.event;
+  session.call(e.id, "scripting a red-light runner across the ego's path", [&] {
+    switch (e.phase) {
+      case Phase::waiting: {
+        const std::string lane = Vehicle::getLaneID(ego_);
+        if (internal_lane(lane)) return;
+        const double d_ego = libsumo::Lane::getLength(lane) - Vehicle::getLanePosition(ego_);
+        const auto tls = Vehicle::getNextTLS(ego_);
+        const bool green = !tls.empty() && (tls.front().state == 'G' || tls.front().state == 'g');
+        const double v_ego = Vehicle::getSpeed(ego_);
+        // Moving at half its lane's speed at least, so that its arrival time is a fair guess.
+        if (d_ego > ev.trigger_distance || !green || v_ego < 0.5 * libsumo::Lane::getMaxSpeed(lane)) return;
+        // Only at the junction the crossing approach leads into (the lane ends meet there).
+        const std::string approach = ev.route.front() + "_0";
+        const auto ego_end = libsumo::Lane::getShape(lane).value.back();
+        const auto runner_end = libsumo::Lane::getShape(approach).value.back();
+        if (std::hypot(ego_end.x - runner_end.x, ego_end.y - runner_end.y) > 30.0) return;
+        // Arrive at the end of the crossing approach when the ego reaches the end of its lane.
+        const double length = libsumo::Lane::getLength(approach);
+        const double v = libsumo::Lane::getMaxSpeed(approach);
+        const double pos = std::clamp(length - v * d_ego / v_ego, 0.0, std::max(0.0, length - 1.0));
+        libsumo::Route::add(e.id + "_route", ev.route);
+        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", number(pos), number(v));
+        e.speed = v;
+        e.phase = Phase::inserted;
+        e.phase_ms = t_ms;
+        ++started_runners_;
+        return;
+      }
+      case Phase::inserted:
+        return;
+      case Phase::running: {
+        if (e.phase_ms < 0) {
+          e.phase_ms = t_ms;
+          Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay);
+        }
+        if (t_ms >= e.phase_ms + kRunnerHoldMs) {
+          release(session, e);
+          return;
+        }
+        Vehicle::setSpeed(e.id, e.speed);
+        return;
+      }
+      default:
+        return;
+    }
+  });
+}
+
+nlohmann::ordered_json EgoEventEngine::counts_json() const {
+  return {{"cut_in", started_cut_ins_}, {"red_light_runner", started_runners_}, {"skipped", skipped_}};
 }
 
 }  // namespace trajfuse::sim

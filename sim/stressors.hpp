@@ -78,4 +78,46 @@ class StressorEngine {
   std::string excluded_;
 };
 
+// Scripted events aimed at the ego (`stressors.ego_events`, closed loop):
+// the intruders are added by the harness, named "<ego>_conflict_<i>", and
+// are driven through libsumo until their event ends; then SUMO takes over.
+// A plain value (copyable), so that a look-ahead can run a copy.
+class EgoEventEngine {
+ public:
+  EgoEventEngine(std::vector<EgoEvent> events, std::string ego, std::string vehicle_type);
+
+  // Vehicles that entered the network in the last step.
+  void on_departed(const std::vector<std::string>& departed);
+  // Vehicles that left (arrived, teleported, removed after a collision).
+  void on_removed(const std::vector<std::string>& removed);
+  // After every step. `ego_depart_ms` = when the ego entered (< 0: not yet),
+  // `ego_present` = it is on the road now.
+  void on_step(const SumoSession& session, std::int64_t t_ms, std::int64_t ego_depart_ms, bool ego_present);
+  // Re-issues the speed and lane-change modes of the running events (after
+  // libsumo loadState, which restores vehicles but not their TraCI modes).
+  void reapply(const SumoSession& session) const;
+
+  // {"cut_in": started, "red_light_runner": started, "skipped": n}
+  nlohmann::ordered_json counts_json() const;
+  bool empty() const { return events_.empty(); }
+
+ private:
+  enum class Phase { waiting, inserted, approaching, cutting, braking, running, done };
+  struct State {
+    EgoEvent event;
+    std::string id;
+    Phase phase = Phase::waiting;
+    std::int64_t phase_ms = 0;  // when the phase began
+    double speed = 0.0;         // m/s held (approach, cut) or at the start of braking
+    int target_lane = 0;
+  };
+  void step_cut_in(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
+  void step_runner(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
+  void release(const SumoSession& session, State& e) const;
+
+  std::vector<State> events_;
+  std::string ego_, type_;
+  std::size_t started_cut_ins_ = 0, started_runners_ = 0, skipped_ = 0;
+};
+
 }  // namespace trajfuse::sim

@@ -24,6 +24,14 @@ trajfuse_test_suite(test_eval eval trajfuse_eval)
 trajfuse_test_suite(test_apps apps trajfuse_predictor)
 if(TRAJFUSE_WITH_SUMO)
   trajfuse_test_suite(test_sim sim trajfuse_sim)
+  # A sweep as a Slurm job array on a one-node cluster the script starts and
+  # stops itself (needs slurm-wlm and munge: scripts/install-deps.sh).
+  foreach(mode complete failed-shard)
+    add_test(NAME slurm_sweep_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_sweep.sh
+      $<TARGET_FILE:trajfuse> ${PROJECT_SOURCE_DIR} ${mode})
+    set_tests_properties(slurm_sweep_${mode} PROPERTIES TIMEOUT 420
+      ENVIRONMENT "TRAJFUSE_CACHE_DIR=${CMAKE_BINARY_DIR}/sim-test-cache")
+  endforeach()
 endif()
 
 # Tests in Debian's python3 (numpy): a second language checking the numbers.
@@ -47,6 +55,10 @@ if(TARGET trajfuse_python)
   set_tests_properties(python_bindings PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:trajfuse_python>;TRAJFUSE_CLI=$<TARGET_FILE:trajfuse>;TRAJFUSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 300)
+  # The same module installed by `cmake --install` and imported from the install tree.
+  add_test(NAME install_python COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_python.sh
+    ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_python ${Python3_EXECUTABLE})
+  set_tests_properties(install_python PROPERTIES TIMEOUT 300)
 endif()
 
 # The installed CMake package, used by a separate consumer project (tests/install).

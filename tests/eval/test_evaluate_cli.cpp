@@ -120,6 +120,21 @@ TEST(EvaluateCli, EveryPerSampleRowAgreesWithTheAggregates) {
   }
 }
 
+// The report names where its samples came from (issue #9: SUMO and recorded
+// data side by side). Fixture: "a" has source "test" and no scene, "b" no source.
+TEST(EvaluateCli, ReportNamesTheDataSources) {
+  EvalRun run;
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
+  const auto sources = run.metrics()["sources"];
+  ASSERT_EQ(sources.size(), 2u);
+  EXPECT_EQ(sources[0]["source"], "test");
+  EXPECT_EQ(sources[0]["samples"], 1);
+  EXPECT_EQ(sources[0]["scenes"], 0);
+  EXPECT_EQ(sources[1]["source"], "unknown");
+  const std::string md = test::read_file(run.dir.file("out/report.md"));
+  EXPECT_NE(md.find("- data: 1 samples from test, 1 from unknown\n"), std::string::npos) << md.substr(0, 600);
+}
+
 TEST(EvaluateCli, SameInputsGiveByteIdenticalOutputs) {
   EvalRun a;
   ASSERT_EQ(a.result.exit_code, 0);

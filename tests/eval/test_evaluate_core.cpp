@@ -251,5 +251,29 @@ TEST(FastReader, ErrorsNameFileAndLine) {
   }
 }
 
+// Sources and scenes are counted from the samples' own fields: two nuScenes
+// samples of one scene, one of another, one SUMO sample, one with neither.
+TEST(EvaluateCore, CountsSamplesAndScenesPerSource) {
+  SampleSet set;
+  for (const char* line :
+       {R"({"id":"n1","source":"nuscenes","scene":"scene-0001","history":[[0,0]],"future":[[0,0]]})",
+        R"({"id":"n2","source":"nuscenes","scene":"scene-0001","history":[[0,0]],"future":[[0,0]]})",
+        R"({"id":"n3","source":"nuscenes","scene":"scene-0002","history":[[0,0]],"future":[[0,0]]})",
+        R"({"id":"s1","source":"sumo","scene":"highway/1","history":[[0,0]],"future":[[0,0]]})",
+        R"({"id":"x","history":[[0,0]],"future":[[0,0]]})"}) {
+    set.records.push_back(parse_eval_sample(line));
+  }
+  const auto sources = count_sources(set);
+  ASSERT_EQ(sources.size(), 3u);
+  EXPECT_EQ(sources[0].name, "nuscenes");
+  EXPECT_EQ(sources[0].samples, 3u);
+  EXPECT_EQ(sources[0].scenes, 2u);
+  EXPECT_EQ(sources[1].name, "sumo");
+  EXPECT_EQ(sources[1].samples, 1u);
+  EXPECT_EQ(sources[1].scenes, 1u);
+  EXPECT_EQ(sources[2].name, "unknown");
+  EXPECT_EQ(sources[2].scenes, 0u);
+}
+
 }  // namespace
 }  // namespace trajfuse

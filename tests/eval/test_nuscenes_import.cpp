@@ -16,9 +16,12 @@
 //   scene-0553 (mini_train, 10 frames): car_j -> 0
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "eval/nuscenes_agents.hpp"
 #include "eval/nuscenes_reader.hpp"
@@ -77,6 +80,48 @@ TEST_F(NuScenesImport, MiniTrainGivesTheHandCountedSamplesPerAgent) {
     EXPECT_EQ(s.source, "nuscenes");
     EXPECT_EQ(s.scene, "scene-0061");
   }
+}
+
+// The same train-baseline, predict, train-fusion, fuse and evaluate commands run
+// unchanged on imported samples (issue #9), and the report names the source.
+TEST_F(NuScenesImport, TheWholeChainRunsOnImportedSamplesAndTheReportNamesTheSource) {
+  ASSERT_EQ(import("mini_train", "train.jsonl").exit_code, 0);
+  ASSERT_EQ(import("mini_val", "val.jsonl").exit_code, 0);
+  const auto val = read_samples(dir_.file("val.jsonl"));
+  ASSERT_FALSE(val.empty());
+  std::set<std::string> scenes;
+  std::size_t with_ego = 0;
+  for (const auto& s : val) {
+    scenes.insert(s.scene);
+    with_ego += s.ego_future ? 1 : 0;
+  }
+  ASSERT_GT(with_ego, 0u);
+  const auto f = [&](const char* name) { return dir_.file(name); };
+  auto ok = [](const test::CommandResult& r) {
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0;
+  };
+  // No map in nuScenes samples here: the baseline learns from history and neighbours.
+  ASSERT_TRUE(ok(test::run_cli("train-baseline --train " + f("train.jsonl") + " --heldout " + f("val.jsonl") +
+                               " --epochs 2 --quiet --out " + f("cn.json"))));
+  test::write_file(f("both.jsonl"), test::read_file(f("train.jsonl")) + test::read_file(f("val.jsonl")));
+  ASSERT_TRUE(ok(test::run_cli("predict --predictor context_net --checkpoint " + f("cn.json") + " --samples " +
+                               f("both.jsonl") + " --out " + f("base_both.jsonl"))));
+  ASSERT_TRUE(ok(test::run_cli("predict --predictor context_net --checkpoint " + f("cn.json") + " --samples " +
+                               f("val.jsonl") + " --out " + f("base_val.jsonl"))));
+  ASSERT_TRUE(ok(test::run_cli("train-fusion --train " + f("train.jsonl") + " --heldout " + f("val.jsonl") +
+                               " --baseline " + f("base_both.jsonl") + " --epochs 2 --quiet --out " + f("fusion.json"))));
+  ASSERT_TRUE(ok(test::run_cli("fuse --model " + f("fusion.json") + " --samples " + f("val.jsonl") + " --baseline " +
+                               f("base_val.jsonl") + " --out " + f("fused.jsonl"))));
+  ASSERT_TRUE(ok(test::run_cli("evaluate --samples " + f("val.jsonl") + " --baseline " + f("base_val.jsonl") +
+                               " --fused " + f("fused.jsonl") + " --out " + f("eval"))));
+  const std::string md = test::read_file(f("eval/report.md"));
+  const std::string expected = "- data: " + std::to_string(val.size()) + " samples from nuscenes (" +
+                               std::to_string(scenes.size()) + (scenes.size() == 1 ? " scene)" : " scenes)");
+  EXPECT_NE(md.find(expected), std::string::npos) << expected << "\n" << md.substr(0, 800);
+  const auto metrics = read_json_file(f("eval/metrics.json"));
+  EXPECT_EQ(metrics["sources"][0]["source"], "nuscenes");
+  EXPECT_FALSE(metrics["warnings"].is_null());  // nuScenes samples carry the ego's future
 }
 
 TEST_F(NuScenesImport, MiniValAndAllSplitsCountTheirScenes) {

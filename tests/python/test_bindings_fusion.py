@@ -6,6 +6,7 @@ Small models are trained through the CLI on synthetic samples
 context_net for 2 epochs.
 """
 import json
+import math
 import os
 import subprocess
 import sys
@@ -40,12 +41,17 @@ def write_jsonl(path, records):
 
 
 def add_neighbours(samples):
-    """A lead car 12 m ahead for every third sample, so context_net sees context."""
+    """A lead car 12 m ahead in the target's own lane and direction for every third
+    sample, so context_net sees context (its interaction slots take vehicles heading
+    the target's way: the leader, the follower, ahead-left, ahead-right)."""
     for i, s in enumerate(samples):
         if i % 3 == 0:
-            hist = [[x + 12.0, y + 1.5] for x, y in s["history"]]
-            s["neighbors"] = [{"id": "lead", "history": hist, "heading": 0.3, "speed": 8.0,
-                               "size": [4.5, 1.8]}]
+            (x0, y0), (x1, y1) = s["history"][-2], s["history"][-1]
+            norm = math.hypot(x1 - x0, y1 - y0)
+            dx, dy = ((x1 - x0) / norm, (y1 - y0) / norm) if norm > 0.1 else (1.0, 0.0)
+            hist = [[x + 12.0 * dx, y + 12.0 * dy] for x, y in s["history"]]
+            s["neighbors"] = [{"id": "lead", "history": hist, "heading": math.atan2(dy, dx),
+                               "speed": norm / 0.5, "size": [4.5, 1.8]}]
     return samples
 
 
