@@ -51,13 +51,11 @@ std::string fixed(double v, int digits) {
 
 std::string percent(double v) { return std::isfinite(v) ? fixed(100.0 * v, 1) + " %" : "n/a"; }
 
+// A step's JSON output, or nothing when the step did not write it.
 std::optional<ojson> read_optional_json(const fs::path& p) {
   if (!fs::exists(p)) return std::nullopt;
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
   try {
-    return ojson::parse(ss.str());
+    return ojson::parse(read_text_file(p.string()));
   } catch (const std::exception& e) {
     throw RuntimeFailure(p.string() + ": not valid JSON: " + e.what());
   }
@@ -87,13 +85,6 @@ std::vector<std::string> group_names() {
   std::vector<std::string> g = {"all"};
   for (auto r : kRegimeNames) g.emplace_back(r);
   return g;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // Markdown of a section written in `subdir`, included in the run's report:
@@ -347,7 +338,7 @@ StudyReport write_study_report(const StudyConfig& c, const std::string& out_dir,
     if (fs::exists(cl_md)) {
       b.push_back(make_block(K::kParagraph, "The closed-loop section as the closed-loop step wrote it "
                                             "(closed_loop/closed_loop.html, closed_loop/closed_loop.json):"));
-      b.push_back(make_block(K::kMarkdown, include_section(read_text(cl_md), "closed_loop")));
+      b.push_back(make_block(K::kMarkdown, include_section(read_text_file(cl_md.string()), "closed_loop")));
     } else {
       b.push_back(make_block(K::kParagraph, "The closed-loop step wrote no closed_loop.md."));
     }
