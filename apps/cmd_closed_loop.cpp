@@ -18,9 +18,11 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/online_chain.hpp"
+#include "apps/self_executable.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/closed_loop_study.hpp"
 #include "sim/closed_loop_study_runs.hpp"
+#include "sim/oracle_truth.hpp"
 #include "sim/scenario.hpp"
 #include "sim/sim_config.hpp"
 
@@ -41,6 +43,8 @@ struct ClosedLoopOptions {
   std::string cache_dir;
   std::optional<double> duration;
   std::string replay;
+  std::string oracle_truth;
+  int oracle_iterations = 10;
   bool quiet = false;
 };
 
@@ -117,6 +121,31 @@ int run_replay(const ClosedLoopOptions& opt) {
   return 0;
 }
 
+// The truth of an oracle run: iterated recorded-truth runs (sim/oracle_truth.hpp)
+// in OUT/oracle_iterations/; only the last one, the final run's truth, is kept.
+std::string oracle_fixed_point(const ClosedLoopOptions& opt, const sim::PlannedRun& r, sim::ClosedLoopRunOptions& o) {
+  sim::OracleIterationRequest req;
+  req.base_argv = {self_executable(), "closed-loop", "--scenario", r.scenario_file, "--seeds", std::to_string(r.key.seed)};
+  if (!opt.config.empty()) req.base_argv.insert(req.base_argv.end(), {"--config", opt.config});
+  if (opt.duration) req.base_argv.insert(req.base_argv.end(), {"--duration", format_double(*opt.duration)});
+  if (!opt.cache_dir.empty()) req.base_argv.insert(req.base_argv.end(), {"--cache-dir", opt.cache_dir});
+  req.work_dir = (fs::path(opt.out) / "oracle_iterations").string();
+  req.max_iterations = opt.oracle_iterations;
+  std::error_code ec;
+  fs::remove_all(req.work_dir, ec);
+  const sim::OracleIterationResult res = sim::iterate_oracle(req);
+  for (const auto& e : fs::directory_iterator(req.work_dir)) {
+    if (e.path() != fs::path(res.last_dir)) fs::remove_all(e.path(), ec);
+  }
+  o.oracle_iterations = res.iterations + 1;  // the run about to be made is one more
+  if (!res.converged && !opt.quiet) {
+    std::cerr << "trajfuse closed-loop: " << sim::run_label(r.key) << ": the oracle did not reach its fixed point in "
+              << res.iterations << " iterations (forecast error " << format_double(res.error_m)
+              << " m); the run uses the last one\n";
+  }
+  return res.last_dir;
+}
+
 int run_closed_loop_command(const ClosedLoopOptions& opt) {
   if (!opt.replay.empty()) return run_replay(opt);
   if (opt.scenarios.empty()) throw InputError("--scenario: required (or --replay RUNDIR)");
@@ -138,6 +167,9 @@ int run_closed_loop_command(const ClosedLoopOptions& opt) {
   if (!opt.quiet) req.progress = [](const std::string& line) { std::cerr << "trajfuse closed-loop: " << line << '\n'; };
   const sim::StudyPlan plan = sim::plan_study(req);  // everything validated before anything runs
 
+  if (!opt.oracle_truth.empty() && (!sim::is_single_run(plan) || plan.runs.front().key.variant != "oracle")) {
+    throw InputError("--oracle-truth: only for a single run (one scenario, one seed) of the variant oracle");
+  }
   if (sim::is_single_run(plan)) {
     const sim::PlannedRun& r = plan.runs.front();
     sim::ClosedLoopRunOptions o;
@@ -150,6 +182,10 @@ int run_closed_loop_command(const ClosedLoopOptions& opt) {
     o.out_dir = opt.out;
     o.config_file = opt.config;
     o.duration = opt.duration;
+    o.oracle_truth = opt.oracle_truth;
+    if (r.key.variant == "oracle" && opt.oracle_truth.empty() && opt.oracle_iterations > 0) {
+      o.oracle_truth = oracle_fixed_point(opt, r, o);
+    }
     sim::run_closed_loop(sim::load_scenario(r.scenario_file), sim::SimConfig{}, plan.config, o);
     if (!opt.quiet) std::cerr << "trajfuse closed-loop: " << sim::run_label(r.key) << " -> " << opt.out << '\n';
     return 0;
@@ -192,6 +228,11 @@ void add_closed_loop_command(CLI::App& app, CommandSet& commands) {
   sub->add_option_function<double>(
       "--duration", [opt](double v) { opt->duration = v; }, "simulated seconds, overriding the scenarios'");
   sub->add_option("--replay", opt->replay, "a run folder: replay its recorded ego commands headless into --out");
+  sub->add_option("--oracle-truth", opt->oracle_truth,
+                  "oracle only: an earlier run folder of the same scenario and seed whose tracks are the truth");
+  sub->add_option("--oracle-iterations", opt->oracle_iterations,
+                  "oracle only: at most this many recorded-truth iterations to its fixed point (default 10; 0: "
+                  "the saveState look-ahead)");
   sub->add_flag("--quiet", opt->quiet, "no progress lines");
   commands.add(sub, [opt] { return run_closed_loop_command(*opt); });
 }

@@ -141,7 +141,7 @@ int run_nuscenes(const NuScenesOptions& opt) {
                    {"part", split.part},
                    {"use", split.use},
                    {"list_source", split.list_source},
-                   {"list_sha256", opt.split_file.empty() ? "" : sha256_file(opt.split_file)},
+                   {"list_sha256", split.list_sha256},
                    {"scenes_listed", split.every_scene ? data.scenes.size() : split.scenes.size()},
                    {"scenes_present", st.scenes}};
   body["seeds"] = {{"held_out", nc.held_out_seed}};
@@ -231,7 +231,7 @@ void add_import_command(CLI::App& app, CommandSet& commands) {
                 "all | train | train_fit | train_held_out | val | mini_train | mini_train_fit | "
                 "mini_train_held_out | mini_val")
       ->required();
-  n->add_option("--split-file", nu->split_file, "scene names of the split, one a line (needed for train and val)");
+  n->add_option("--split-file", nu->split_file, "scene names replacing the built-in list of the split, one a line");
   add_common(n, nu->common);
   commands.add(n, [nu] { return run_nuscenes(*nu); });
 

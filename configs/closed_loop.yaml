@@ -10,6 +10,7 @@ planner:
   horizon: 6                # ticks planned and checked (3 s)
   stop_margin: 1.0          # m short of a stop line
   lookahead_path: 150.0     # m of route lanes ahead the plan may use
+  check_substeps: 5         # plan checks per tick, interpolated (warnings use the ticks, method.md 10)
 tick: 0.5                   # s between predictions and plans
 control_step: 0.1           # s between speed commands
 hard_brake_threshold: -4.0  # m/s^2

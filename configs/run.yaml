@@ -22,8 +22,8 @@ evaluation:
 closed_loop:
   enabled: true
   scenarios: [conflict_highway_brake, conflict_highway_cut_in, conflict_merge_cut_in, conflict_urban_red_light]
-  seeds: {from: 1, to: 10}      # the same seeds for every variant (paired)
-  predictors: [none, cv, ekf_mean, baseline, fused]
+  seeds: {from: 1, to: 20}      # the same seeds for every variant (paired; issue #7 asks for 20)
+  predictors: [none, cv, ekf_mean, baseline, fused, oracle]   # oracle: the upper bound
   config: closed_loop.yaml
 quick:                          # trajfuse run --quick: a first look in about a minute
   duration: 20

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <string_view>
 #include <utility>
 
 #include "eval/hash.hpp"
+#include "eval/nuscenes_split_data.hpp"
 #include "predictor/errors.hpp"
 
 namespace trajfuse {
@@ -24,18 +26,41 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+// A copy of one compiled-in list (eval/data/nuscenes_splits/<name>.txt).
+std::vector<std::string> built_in_list(std::string_view name) {
+  for (const auto& list : nuscenes_split_data::built_in_lists()) {
+    if (list.name == name) return {list.scenes.begin(), list.scenes.end()};
+  }
+  // Only reachable if eval/CMakeLists.txt stops embedding a list this file asks for.
+  throw RuntimeFailure("the built-in nuScenes list '" + std::string(name) + "' is missing from the build");
+}
+
 }  // namespace
 
-// From nuscenes-devkit, python-sdk/nuscenes/utils/splits.py (mini_train, mini_val).
+const std::vector<std::string>& nuscenes_train_scenes() {
+  static const auto s = built_in_list("train");
+  return s;
+}
+
+const std::vector<std::string>& nuscenes_val_scenes() {
+  static const auto s = built_in_list("val");
+  return s;
+}
+
 const std::vector<std::string>& nuscenes_mini_train_scenes() {
-  static const std::vector<std::string> s = {"scene-0061", "scene-0553", "scene-0655", "scene-0757",
-                                             "scene-0796", "scene-1077", "scene-1094", "scene-1100"};
+  static const auto s = built_in_list("mini_train");
   return s;
 }
 
 const std::vector<std::string>& nuscenes_mini_val_scenes() {
-  static const std::vector<std::string> s = {"scene-0103", "scene-0916"};
+  static const auto s = built_in_list("mini_val");
   return s;
+}
+
+std::string scene_list_sha256(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& n : names) text += n + "\n";
+  return sha256_hex(text);
 }
 
 std::vector<std::string> read_split_file(const std::string& path) {
@@ -99,12 +124,11 @@ SplitSelection resolve_split(const std::string& split, const std::string& split_
   if (!split_file.empty()) {
     listed = read_split_file(split_file);
     sel.list_source = split_file;
-  } else if (sel.base == "mini_train" || sel.base == "mini_val") {
-    listed = sel.base == "mini_train" ? nuscenes_mini_train_scenes() : nuscenes_mini_val_scenes();
-    sel.list_source = "built-in";
+    sel.list_sha256 = sha256_file(split_file);
   } else {
-    throw InputError("--split '" + split + "' needs --split-file: the official " + sel.base +
-                     " list is not shipped (docs/datasets.md shows the one-line export from the devkit)");
+    listed = built_in_list(sel.base);
+    sel.list_source = "built-in (nuScenes devkit splits.py)";
+    sel.list_sha256 = scene_list_sha256(listed);
   }
   if (sel.part == "all") {
     sel.scenes = listed;

@@ -21,6 +21,7 @@
 #include "sim/closed_loop_output.hpp"
 #include "sim/ego_controller.hpp"
 #include "sim/lane_graph_sumo.hpp"
+#include "sim/oracle_truth.hpp"
 #include "sim/recorder.hpp"
 #include "sim/run.hpp"
 #include "sim/session.hpp"
@@ -181,6 +182,11 @@ void run_closed_loop(const Scenario& scenario_in, const SimConfig& sim, const Cl
     throw InputError("scenario '" + scenario_in.name + "': collisions.action '" + scenario_in.collisions.action +
                      "' hides collisions; a closed-loop run needs warn or remove");
   }
+  if (scenario_in.ego->speed_profile) {
+    throw InputError("scenario '" + scenario_in.name +
+                     "': ego.speed_profile scripts the ego of `trajfuse simulate`; in closed loop trajfuse's planner "
+                     "drives it (remove the key)");
+  }
   if (options.out_dir.empty()) throw InputError("closed loop: no output folder given");
   Scenario scenario = scenario_in;
   scenario.collisions.check_junctions = true;  // contacts inside junctions count too
@@ -193,6 +199,13 @@ void run_closed_loop(const Scenario& scenario_in, const SimConfig& sim, const Cl
   // PET only where SUMO 1.15's SSM device survives it (closed_loop_config.hpp).
   const std::string ssm_measures = listed(config.ssm_without_pet) ? "TTC DRAC" : "TTC DRAC PET";
   const std::string ego_id = scenario.ego->id;
+
+  if (!options.oracle_truth.empty() && !oracle) {
+    throw InputError("closed loop: an oracle truth run (--oracle-truth) is only for the variant oracle");
+  }
+  const RecordedFutures truth = options.oracle_truth.empty() ? RecordedFutures{}
+                                                             : RecordedFutures::read(options.oracle_truth);
+  std::vector<OracleForecast> forecasts;  // what the oracle said, scored after the run
 
   RunFolder folder(options.out_dir);
   const ReplayCommands replay = options.replay_commands.empty() ? ReplayCommands{}
@@ -403,7 +416,15 @@ void run_closed_loop(const Scenario& scenario_in, const SimConfig& sim, const Cl
 
       predicted.resize(samples.size());
       if (oracle) {
-        const auto future = look_ahead(agent_ids);
+        std::map<std::string, std::vector<Point2>> future;
+        if (options.oracle_truth.empty()) {
+          future = look_ahead(agent_ids);
+        } else {
+          for (std::size_t i = 0; i < samples.size(); ++i) {
+            future[agent_ids[i]] = truth.future(agent_ids[i], t, tick_ms, options.predictor.horizon,
+                                                samples[i].history.back());
+          }
+        }
         for (std::size_t i = 0; i < samples.size(); ++i) {
           const std::string& vid = agent_ids[i];
           OnlinePrediction& p = predicted[i];
@@ -417,6 +438,7 @@ void run_closed_loop(const Scenario& scenario_in, const SimConfig& sim, const Cl
           }
           p.future.resize(options.predictor.horizon, 2);
           for (int k = 0; k < options.predictor.horizon; ++k) p.future.row(k) = steps[static_cast<std::size_t>(k)].transpose();
+          forecasts.push_back({vid, t, std::move(steps)});
         }
         ego = read_ego(session, ego_id);  // unchanged by the restored state, re-read for certainty
       } else if (!samples.empty()) {
@@ -499,6 +521,7 @@ void run_closed_loop(const Scenario& scenario_in, const SimConfig& sim, const Cl
 
   const TrackSet tracks = recorder.take_tracks();
   fill_true_steps(log, tracks, config, options.predictor.horizon, tick_ms);
+  if (oracle) log.oracle_max_error_m = max_forecast_error(forecasts, tracks, tick_ms);
 
   FinishedRun run;
   run.scenario = &scenario;

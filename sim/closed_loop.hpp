@@ -11,17 +11,18 @@
 //   inputs/ (the SUMO inputs, a replay.sumocfg), ssm.xml (when on),
 //   timing.json, sumo.log, and manifest.json written last.
 //
-// `oracle` looks ahead: every tick the simulation state is saved, run on
-// for the horizon with the ego on its nominal plan (stressors and scripted
-// events replayed on copies), the others' positions are taken as their
-// futures, and the state is loaded back. SUMO 1.15 does not restore a state
-// bit for bit (driver imperfection and insertion draw on random streams the
-// state does not carry), so it is an oracle up to that error, which the
-// metrics report (oracle.max_step1_error_m). The SSM device is off for it
-// (its look-ahead conflicts would be counted). Measured: in the oracle runs
-// of the conflict scenarios the scripted cut-in never reached the ego's lane
-// (the look-ahead disturbs it), so oracle results there are not evidence
-// (docs/closed_loop.md "What the tests show").
+// `oracle` has two sources of "truth" (docs/closed_loop.md, "The oracle"):
+// with `oracle_truth` the others' futures are read from an earlier run of the
+// same scenario and seed (sim/oracle_truth.hpp; iterated, a fixed point is a
+// true oracle); without, every tick the simulation state is saved, run on for
+// the horizon with the ego on its nominal plan (stressors and scripted events
+// replayed on copies), the others' positions are taken as their futures, and
+// the state is loaded back. SUMO 1.15 does not restore a state bit for bit: a
+// lane-change manoeuvre is not in the state (eclipse-sumo/sumo #2380), so the
+// look-ahead stalls the scripted cut-ins it should foresee. Either way
+// metrics.json `oracle_max_error_m` is the largest distance between what the
+// oracle forecast and what happened. The SSM device is off for the oracle
+// (the look-ahead's conflicts would be counted).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -50,6 +51,8 @@ struct ClosedLoopRunOptions {
   std::string cache_dir;  // default_cache_dir() when empty
   std::string out_dir;
   std::string replay_commands;  // ego.csv of an earlier run: replay its commanded speeds instead of planning
+  std::string oracle_truth;     // oracle only: a run folder whose tracks.csv gives the others' futures
+  int oracle_iterations = 0;    // fixed-point iterations this oracle run closes (metrics; 0: not iterated)
   // Additions beyond the contract:
   std::string config_file;           // where the ClosedLoopConfig came from (manifest)
   PredictorConfig predictor;         // the online chain's settings (configs/predictor.yaml)

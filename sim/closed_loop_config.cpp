@@ -29,6 +29,7 @@ ClosedLoopConfig from_node(const YAML::Node& node, const std::string& name) {
     p.read("horizon", pl.horizon);
     p.read("stop_margin", pl.stop_margin);
     p.read("lookahead_path", pl.lookahead_path);
+    p.read("check_substeps", pl.check_substeps);
     p.finish();
   }
   root.read("tick", c.tick);
@@ -71,6 +72,7 @@ void PlannerConfig::validate(const std::string& where) const {
   if (horizon < 1) bad("horizon", "must be >= 1");
   if (!(stop_margin >= 0)) bad("stop_margin", "must be >= 0");
   if (!(lookahead_path > 0)) bad("lookahead_path", "must be positive");
+  if (check_substeps < 1 || check_substeps > 50) bad("check_substeps", "must be between 1 and 50");
 }
 
 void ClosedLoopConfig::validate(const std::string& where) const {
@@ -107,7 +109,7 @@ nlohmann::ordered_json closed_loop_config_to_json(const ClosedLoopConfig& c) {
                   {"max_accel", p.max_accel},         {"comfort_decel", p.comfort_decel},
                   {"emergency_decel", p.emergency_decel}, {"accel_set", p.accel_set},
                   {"horizon", p.horizon},             {"stop_margin", p.stop_margin},
-                  {"lookahead_path", p.lookahead_path}};
+                  {"lookahead_path", p.lookahead_path}, {"check_substeps", p.check_substeps}};
   j["tick"] = c.tick;
   j["control_step"] = c.control_step;
   j["hard_brake_threshold"] = c.hard_brake_threshold;

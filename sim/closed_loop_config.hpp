@@ -27,6 +27,12 @@ struct PlannerConfig {
   int horizon = 6;               // ticks planned and checked (<= the predictor's horizon)
   double stop_margin = 1.0;      // m short of a stop line the ego aims to stand
   double lookahead_path = 150.0; // m of route lanes ahead the plan may use
+  // The planner checks a candidate plan against the others' predicted futures
+  // at this many points per tick, both interpolated linearly between ticks:
+  // a car crossing the ego's path at 14 m/s clears it in about half a tick,
+  // so a check at the ticks alone can pass a plan that runs into it.
+  // Warnings keep method.md 10's rule (the ticks). 1 = ticks only.
+  int check_substeps = 5;
   void validate(const std::string& where) const;
 };
 

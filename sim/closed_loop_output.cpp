@@ -249,6 +249,8 @@ void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet&
                            {"cv_short", log.sources[2]}, {"standstill", log.sources[3]}};
   m["warnings"] = warning_metrics_to_json(wm);
   m["ego_events"] = run.event_counts;
+  m["oracle_max_error_m"] = optional_number(log.oracle_max_error_m);
+  m["oracle_iterations"] = options.oracle_iterations;
   m["replayed"] = !options.replay_commands.empty();
   m["replay_missing_commands"] = log.replay_missing;
   m["tick_cost_us"] = nullptr;  // timings live in timing.json
@@ -288,7 +290,8 @@ void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet&
                        {"baseline_checkpoint", options.baseline_checkpoint},
                        {"fusion_checkpoint", options.fusion_checkpoint},
                        {"external_command", options.external_command},
-                       {"replay_commands", options.replay_commands}};
+                       {"replay_commands", options.replay_commands},
+                       {"oracle_truth", options.oracle_truth}};
   man["config_hash"] = sha256_hex(dump_json(resolved));
   man["sumo_version"] = run.sumo_version;
   man["seeds"] = {{"sumo", options.seed}, {"stressors", options.seed}, {"perception", options.seed}};

@@ -65,6 +65,7 @@ struct RunLog {
   std::vector<TickRecord> ticks;
   std::vector<EgoRow> ego_rows;
   std::vector<CollisionRow> collisions;  // one per distinct pair
+  std::optional<double> oracle_max_error_m;  // oracle runs: forecast against what happened
 };
 
 // Commanded speeds of an earlier run's ego.csv, by (ego, t in ms).

@@ -100,16 +100,39 @@ std::vector<Point2> EgoController::plan(const EgoSituation& s, const EgoPath& pa
   return out;
 }
 
+namespace {
+
+// `now` and the tick steps with `n` points per tick, linearly between them.
+std::vector<Point2> densify(const Point2& now, std::span<const Point2> steps, int n) {
+  std::vector<Point2> out;
+  out.reserve(steps.size() * static_cast<std::size_t>(n));
+  Point2 from = now;
+  for (const Point2& to : steps) {
+    for (int j = 1; j <= n; ++j) out.push_back(from + (to - from) * (static_cast<double>(j) / n));
+    from = to;
+  }
+  return out;
+}
+
+}  // namespace
+
 int EgoController::first_conflict(const EgoSituation& s, const std::vector<Point2>& plan,
-                                  std::span<const FootprintPath> others) const {
-  FootprintPath ego{s.position, s.heading, plan, s.length, s.width};
+                                  std::span<const FootprintPath> others, int substeps) const {
+  const std::vector<Point2> ego_steps = substeps > 1 ? densify(s.position, plan, substeps) : plan;
+  const FootprintPath ego{s.position, s.heading, ego_steps, s.length, s.width};
   const Point2 forward(std::cos(s.heading), std::sin(s.heading));
   int first = 0;
+  std::vector<Point2> dense;
   for (const FootprintPath& o : others) {
     if ((o.now - s.position).dot(forward) < -0.5 * s.length) continue;  // behind the ego
     FootprintPath other = o;
     other.steps = o.steps.first(std::min(o.steps.size(), plan.size()));
-    const int k = first_conflict_step(ego, other, w_);
+    if (substeps > 1) {
+      dense = densify(o.now, other.steps, substeps);
+      other.steps = dense;
+    }
+    const int j = first_conflict_step(ego, other, w_);
+    const int k = (j + substeps - 1) / substeps;  // the tick step the sub-step belongs to
     if (k > 0 && (first == 0 || k < first)) first = k;
   }
   return first;
@@ -120,10 +143,13 @@ EgoDecision EgoController::decide(const EgoSituation& s, const EgoPath& path,
   EgoDecision d;
   d.nominal_accel = nominal_accel(s.speed, s, 0.0, &d.signal_stop);
   d.nominal_plan = plan(s, path, d.accel_cap);
-  d.conflict_step = first_conflict(s, d.nominal_plan, others);
+  // The warning follows method.md 10 (the ticks); the plan search the finer check.
+  d.conflict_step = first_conflict(s, d.nominal_plan, others, 1);
   d.warning = is_warning(d.conflict_step, tick_, w_);
   d.chosen_plan = d.nominal_plan;
-  if (d.conflict_step > 0) {
+  const int n = p_.check_substeps;
+  const int nominal_step = n > 1 ? first_conflict(s, d.nominal_plan, others, n) : d.conflict_step;
+  if (nominal_step > 0) {
     std::vector<double> caps;
     for (double a : p_.accel_set) {
       if (a < d.nominal_accel) caps.push_back(a);
@@ -131,12 +157,12 @@ EgoDecision EgoController::decide(const EgoSituation& s, const EgoPath& path,
     caps.push_back(-p_.emergency_decel);
     std::sort(caps.begin(), caps.end(), std::greater<>());
     caps.erase(std::unique(caps.begin(), caps.end()), caps.end());
-    int best_step = d.conflict_step;
+    int best_step = nominal_step;
     double best_cap = d.accel_cap;
     std::vector<Point2> best_plan = d.nominal_plan;
     for (double cap : caps) {
       std::vector<Point2> candidate = plan(s, path, cap);
-      const int k = first_conflict(s, candidate, others);
+      const int k = first_conflict(s, candidate, others, n);
       if (k == 0) {
         best_cap = cap;
         best_plan = std::move(candidate);

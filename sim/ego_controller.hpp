@@ -11,7 +11,8 @@
 // overlaps some other vehicle's predicted future, the controller tries the
 // constant accelerations of `accel_set` below the nominal one, then the
 // emergency deceleration, and keeps the first whose plan is free of predicted
-// conflicts; when none is, the one whose first conflict comes latest (ties:
+// conflicts (checked at planner.check_substeps points per tick, so that a car
+// crossing between two ticks is not missed); when none is, the one whose first conflict comes latest (ties:
 // the harder braking). The choice is an acceleration cap held until the next
 // tick: the command is min(cap, nominal law) at every control step, so what
 // the ego does is exactly the plan it checked. It never sees the truth.
@@ -92,8 +93,11 @@ class EgoController {
   const PlannerConfig& planner() const { return p_; }
 
  private:
-  int first_conflict(const EgoSituation& s, const std::vector<Point2>& plan,
-                     std::span<const FootprintPath> others) const;
+  // The first tick step 1..horizon at which the plan's footprint overlaps an
+  // other's predicted one (0 = none), checked at `substeps` points per tick
+  // (linear interpolation; a conflict between two ticks counts at the later).
+  int first_conflict(const EgoSituation& s, const std::vector<Point2>& plan, std::span<const FootprintPath> others,
+                     int substeps) const;
 
   PlannerConfig p_;
   WarningConfig w_;

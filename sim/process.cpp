@@ -34,8 +34,11 @@ int run_process(const std::vector<std::string>& argv, const std::string& log_pat
   const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
+    // SUMO's tools are the programs users most often lack; say where they come from.
+    const std::string name = argv[0].substr(argv[0].find_last_of('/') + 1);
+    const bool sumo_tool = name == "netconvert" || name == "netgenerate" || name == "sumo" || name == "duarouter";
     throw RuntimeFailure("cannot run '" + argv[0] + "': " + std::strerror(rc) +
-                         " (it comes with the Debian package sumo)");
+                         (sumo_tool ? " (it comes with the Debian package sumo)" : ""));
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {

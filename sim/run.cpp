@@ -10,6 +10,7 @@
 #include <set>
 
 #include "predictor/errors.hpp"
+#include "sim/ego_speed_profile.hpp"
 #include "sim/lane_graph_sumo.hpp"
 #include "sim/recorder.hpp"
 #include "sim/session.hpp"
@@ -119,6 +120,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   StressorEngine stressors(s.stressors, options.seed, s.family == Family::kSumo);
   if (s.ego) stressors.exclude(s.ego->id);
   EgoInserter ego(s, r.inputs);
+  EgoSpeedDriver ego_speed(s, options.seed);  // ego.speed_profile; inactive without one
   std::set<std::pair<std::string, std::string>> collided;
   std::int64_t next_progress = r.begin_ms;
 
@@ -141,6 +143,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
       stressors.on_removed(teleported);
       stressors.on_removed(Simulation::getArrivedIDList());
     });
+    ego_speed.update(session, t, step_ms);
     if (s.family == Family::kSumo) {
       // Existing scenarios get their driver parameters vehicle by vehicle.
       stressors.on_departed(session, session.call("", "listing departures", [] { return Simulation::getDepartedIDList(); }));
@@ -163,6 +166,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   }
   r.end_ms = session.time_ms();
   r.stressors = stressors.counts_json();
+  if (ego_speed.active()) r.stressors["ego_speed_phases"] = ego_speed.phases();
   session.close();
   r.simulate_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
 

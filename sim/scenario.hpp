@@ -231,6 +231,18 @@ struct Collisions {
   double time_to_teleport = 300.0;  // s stuck before SUMO teleports a vehicle (-1: never)
 };
 
+// A scripted speed for the ego (ego.speed_profile, sim/ego_speed_profile.hpp):
+// phases one after another, each ramping to a target speed and holding it, so
+// the vehicles queued behind it react to what it will do next. Drawn with
+// the run seed.
+struct EgoSpeedProfile {
+  Range speed{5.0, 25.0};   // m/s, target of a moving phase, uniform
+  double stop_share = 0.2;  // share of phases whose target is a standstill
+  Range accel{1.0, 2.5};    // m/s^2, ramp of a phase that speeds up
+  Range decel{1.0, 7.0};    // m/s^2, ramp of a phase that slows down
+  Range hold{1.0, 6.0};     // s the target is held once reached
+};
+
 // The vehicle whose future is every sample's ego_future. With `depart` it is
 // inserted by the harness on `route` (default: the family's main route);
 // without, it names a vehicle the scenario itself already has.
@@ -239,6 +251,11 @@ struct Ego {
   std::optional<double> depart;
   std::vector<std::string> route;
   std::string type;  // default: the family's car type (built-in) or SUMO's default
+  std::optional<EgoSpeedProfile> speed_profile;  // unset: SUMO drives the ego
+  // m: `trajfuse simulate` writes only samples of targets this close to the
+  // ego (centre to centre at the sample's time; the ego's own left out).
+  // Unset: every sample.
+  std::optional<double> sample_radius;
 };
 
 struct Scenario {

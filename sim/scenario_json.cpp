@@ -158,6 +158,15 @@ nlohmann::ordered_json scenario_to_json(const Scenario& s) {
                 {"depart", optional_json(s.ego->depart)},
                 {"route", s.ego->route},
                 {"type", s.ego->type}};
+    // Written only when set, so the scenarios without them hash as before.
+    if (const auto& p = s.ego->speed_profile) {
+      j["ego"]["speed_profile"] = {{"speed", range_json(p->speed)},
+                                   {"stop_share", p->stop_share},
+                                   {"accel", range_json(p->accel)},
+                                   {"decel", range_json(p->decel)},
+                                   {"hold", range_json(p->hold)}};
+    }
+    if (s.ego->sample_radius) j["ego"]["sample_radius"] = *s.ego->sample_radius;
   } else {
     j["ego"] = nullptr;
   }

@@ -192,6 +192,31 @@ void read_stressors(YamlMap m, Stressors& st) {
   m.finish();
 }
 
+// ego.speed_profile (docs/scenarios.md); every range is checked here, where
+// the error can still name the file and line.
+EgoSpeedProfile read_ego_speed_profile(YamlMap m) {
+  EgoSpeedProfile p;
+  read_range(m, "speed", p.speed);
+  m.read("stop_share", p.stop_share);
+  read_range(m, "accel", p.accel);
+  read_range(m, "decel", p.decel);
+  read_range(m, "hold", p.hold);
+  m.finish();
+  auto check = [&](const std::string& key, const Range& r, double min_lo, bool positive) {
+    if (!(r.lo <= r.hi) || !(r.lo >= min_lo) || (positive && !(r.lo > 0))) {
+      m.fail(key, positive ? "must be [lo, hi] with 0 < lo <= hi" : "must be [lo, hi] with 0 <= lo <= hi");
+    }
+  };
+  check("speed", p.speed, 0.0, false);
+  check("accel", p.accel, 0.0, true);
+  check("decel", p.decel, 0.0, true);
+  check("hold", p.hold, 0.0, true);  // > 0: every phase takes time
+  if (p.speed.hi > 70.0) m.fail("speed", "must be at most 70 m/s");
+  if (p.decel.hi > 9.0) m.fail("decel", "must be at most 9 m/s^2");
+  if (!(p.stop_share >= 0.0 && p.stop_share <= 1.0)) m.fail("stop_share", "must be between 0 and 1");
+  return p;
+}
+
 void read_external(YamlMap m, ExternalScenario& e, const std::string& base_dir) {
   m.read("config", e.config);
   m.read("net", e.net);
@@ -273,6 +298,11 @@ Scenario from_node(const YAML::Node& node, const std::string& name, const std::s
     read_optional(e, "depart", ego.depart);
     e.read("route", ego.route);
     e.read("type", ego.type);
+    if (e.has("speed_profile")) ego.speed_profile = read_ego_speed_profile(e.child("speed_profile"));
+    if (e.has("sample_radius")) {
+      read_optional(e, "sample_radius", ego.sample_radius);
+      if (!(*ego.sample_radius > 0)) e.fail("sample_radius", "must be positive (m)");
+    }
     e.finish();
     s.ego = std::move(ego);
   } else if (root.has("ego")) {

@@ -5,11 +5,13 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
 #include "eval/hash.hpp"
+#include "sim/ego_sample_filter.hpp"
 
 namespace trajfuse::sim {
 
@@ -93,9 +95,19 @@ SimulateSummary simulate(const SimulateRequest& req) {
   ctx.map = &run.lanes;
   if (s.ego) ctx.ego_agent = s.ego->id;
   AtomicFileWriter samples((out / kSamples).string());
-  const WindowStats stats = build_windows(run.tracks, req.config.windows, ctx, [&](const Sample& sample) {
+  // ego.sample_radius: only the targets near the ego, counted as written.
+  std::optional<EgoSampleFilter> near_ego;
+  if (s.ego && s.ego->sample_radius) near_ego.emplace(run.tracks, s.ego->id, *s.ego->sample_radius);
+  WindowStats kept;
+  WindowStats stats = build_windows(run.tracks, req.config.windows, ctx, [&](const Sample& sample) {
+    if (near_ego) {
+      if (!near_ego->keep(sample)) return;
+      ++kept.samples;
+      ++kept.regimes[static_cast<std::size_t>(regime_from_name(sample.regime))];
+    }
     samples.stream() << dump_json(sample_to_json(sample)) << '\n';
   });
+  if (near_ego) stats = kept;
   samples.commit();
   const auto t2 = Clock::now();
 

@@ -274,7 +274,10 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
           break;
         case Phase::cutting:
+          // The lane-change request lives in the vehicle's TraCI influencer,
+          // which the state file does not carry: issue it again.
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeCutIn);
+          Vehicle::changeLane(e.id, e.target_lane, e.event.lane_change_duration);
           break;
         case Phase::braking:
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);

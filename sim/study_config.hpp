@@ -28,8 +28,8 @@ struct StudyClosedLoop {
   std::vector<std::string> scenarios = {"conflict_highway_brake", "conflict_highway_cut_in", "conflict_merge_cut_in",
                                         "conflict_urban_red_light"};
   std::int64_t seed_from = 1;  // closed-loop seeds A..B, the same for every variant (paired)
-  std::int64_t seed_to = 10;
-  std::vector<std::string> predictors = {"none", "cv", "ekf_mean", "baseline", "fused"};
+  std::int64_t seed_to = 20;
+  std::vector<std::string> predictors = {"none", "cv", "ekf_mean", "baseline", "fused", "oracle"};
   std::string config = "closed_loop.yaml";
 };
 

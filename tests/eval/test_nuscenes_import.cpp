@@ -299,10 +299,10 @@ TEST_F(NuScenesImport, NaNTranslationNamesTableTokenAndField) {
       << r.err;
 }
 
-TEST_F(NuScenesImport, TrainAndValNeedASplitFile) {
-  const auto r = import("val");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--split-file"), std::string::npos) << r.err;
+// The official lists are built in: the devkit's val holds scene-0103 (4 samples)
+// and scene-0553 (0), not scene-0061 (more in test_nuscenes_splits.cpp).
+TEST_F(NuScenesImport, ValWithoutASplitFileUsesTheBuiltInList) {
+  EXPECT_EQ(imported("val").size(), 4U);
 }
 
 TEST_F(NuScenesImport, SplitFileSelectsItsScenes) {

@@ -29,7 +29,7 @@ namespace {
 using test::TempDir;
 
 struct EgoCsvRow {
-  double t, x, y, speed, accel, commanded;
+  double t, x, y, speed, accel, commanded, nominal, chosen;
 };
 
 std::vector<std::string> cells(const std::string& line) {
@@ -52,7 +52,8 @@ std::vector<EgoCsvRow> read_ego_csv(const std::string& path) {
       ADD_FAILURE() << path << ": bad line " << line;
       continue;
     }
-    rows.push_back({std::stod(f[0]), std::stod(f[2]), std::stod(f[3]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7])});
+    rows.push_back({std::stod(f[0]), std::stod(f[2]), std::stod(f[3]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7]),
+                    std::stod(f[8]), std::stod(f[9])});
   }
   return rows;
 }
@@ -150,28 +151,85 @@ int ticks_ahead_in_ego_lane(const std::string& tracks_csv, const std::string& eg
   return n;
 }
 
-// A car overtakes the ego and cuts in 2 m ahead of it, 8 m/s slower.
-// `none` predicts it standing where it is, in the next lane, so the ego sees
-// no conflict until it is already in its lane, too late; ekf_mean extrapolates
-// its lateral and longitudinal motion from the 8 history points and brakes in
-// time. (cv, from the same history, does not avoid it on this seed; and the
-// look-ahead oracle is not used here: in its runs the scripted cut-in does not
-// take place, see docs/closed_loop.md "What the tests show".) Seed 2 measured:
-// none 1 ego collision, ekf_mean 0 with the intruder in the ego's lane ahead of it.
-constexpr int kCutInSeed = 2;
+// Warned ticks of one (ego, other) pair in ticks.csv.
+int warned_ticks(const std::string& ticks_csv, const std::string& other) {
+  std::stringstream in(test::read_file(ticks_csv));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, kTicksCsvHeader);
+  int n = 0;
+  while (std::getline(in, line)) {
+    const auto f = cells(line);
+    if (f.size() == 7 && f[2] == other && f[6] == "1") ++n;
+  }
+  return n;
+}
 
-TEST(ClosedLoop, NoneCrashesIntoTheCutInThatEkfMeanAvoids) {
+// A car runs its red light across the ego's path. `none` predicts it standing
+// where it is, outside the ego's lane, so the ego sees no conflict and drives
+// into it; ekf_mean extrapolates it across and slows in time. Seed 1 measured
+// (--duration 25): none 1 ego collision, ekf_mean 0 with warnings on the
+// runner and its plan capped below the nominal law.
+TEST(ClosedLoop, NoneCrashesIntoTheRedLightRunnerThatEkfMeanAvoids) {
   TempDir none_dir, ekf_dir;
-  const auto none = finished_run("conflict_highway_cut_in", kCutInSeed, "none", none_dir, 25.0);
+  const auto none = finished_run("conflict_urban_red_light", 1, "none", none_dir, 25.0);
   EXPECT_GE(collisions(none), 1) << none.dump();
   EXPECT_EQ(ego_collision_lines(none_dir.file("collisions.csv")), collisions(none));
-  const auto ekf = finished_run("conflict_highway_cut_in", kCutInSeed, "ekf_mean", ekf_dir, 25.0);
+  EXPECT_EQ(warned_ticks(none_dir.file("ticks.csv"), "ego_conflict_0"), 0);
+  const auto ekf = finished_run("conflict_urban_red_light", 1, "ekf_mean", ekf_dir, 25.0);
   EXPECT_EQ(collisions(ekf), 0) << ekf.dump();
-  EXPECT_EQ(ekf["ego_events"]["cut_in"].get<int>(), 1);
-  // The intruder did get into the ego's lane ahead of it (for seconds, not a tick),
-  // and the ego braked hard for it: avoided, not spared.
-  EXPECT_GE(ticks_ahead_in_ego_lane(ekf_dir.file("tracks.csv"), "ego", "ego_conflict_0"), 4);
-  EXPECT_GE(ekf["hard_brakes"].get<int>(), 1);
+  EXPECT_EQ(ekf["ego_events"]["red_light_runner"].get<int>(), 1);
+  // Avoided, not spared: it was warned about the runner and held back.
+  EXPECT_GE(warned_ticks(ekf_dir.file("ticks.csv"), "ego_conflict_0"), 1);
+  int capped = 0;
+  for (const auto& row : read_ego_csv(ekf_dir.file("ego.csv"))) capped += row.chosen < row.nominal - 1e-9 ? 1 : 0;
+  EXPECT_GE(capped, 1);
+}
+
+// The scripted hard braking (a car cuts in 3 m ahead and brakes at 9 m/s^2):
+// `none` crashes into it; the oracle, which knows the others' futures (the
+// recorded-truth fixed point, sim/oracle_truth.hpp), brakes before the cut-in
+// and does not. That its forecasts were the truth is checked here from the
+// files, not taken from its own metric alone: the intruder's recorded track in
+// the truth run equals the one in the final run at every common time.
+TEST(ClosedLoop, AnOracleAvoidsTheScriptedHardBrakingCrashThatNoneDoesNot) {
+  TempDir none_dir, oracle_dir;
+  const auto none = finished_run("conflict_highway_brake", 3, "none", none_dir, 25.0);
+  EXPECT_GE(collisions(none), 1) << none.dump();
+  const auto oracle = finished_run("conflict_highway_brake", 3, "oracle", oracle_dir, 25.0);
+  EXPECT_EQ(collisions(oracle), 0) << oracle.dump();
+  EXPECT_EQ(oracle["ego_events"]["cut_in"].get<int>(), 1);
+  EXPECT_GE(ticks_ahead_in_ego_lane(oracle_dir.file("tracks.csv"), "ego", "ego_conflict_0"), 4);
+  EXPECT_GE(oracle["hard_brakes"].get<int>(), 1);  // it avoided the crash by braking, it was not spared it
+  EXPECT_LE(oracle["oracle_max_error_m"].get<double>(), 1e-3);
+  EXPECT_GE(oracle["oracle_iterations"].get<int>(), 2);  // the `none` run's truth alone was not the truth
+
+  const auto manifest = read_json_file(oracle_dir.file("manifest.json"));
+  const std::string truth_dir = manifest["provenance"]["oracle_truth"].get<std::string>();
+  ASSERT_TRUE(std::filesystem::exists(truth_dir + "/tracks.csv")) << truth_dir;
+  const auto by_time = [](const std::string& path, const std::string& agent) {
+    std::map<std::string, std::pair<double, double>> out;
+    std::stringstream in(test::read_file(path));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const auto f = cells(line);
+      if (f.size() >= 6 && f[2] == agent) out[f[3]] = {std::stod(f[4]), std::stod(f[5])};
+    }
+    return out;
+  };
+  const auto truth = by_time(truth_dir + "/tracks.csv", "ego_conflict_0");
+  const auto lived = by_time(oracle_dir.file("tracks.csv"), "ego_conflict_0");
+  ASSERT_GE(lived.size(), 10u);
+  int common = 0;
+  for (const auto& [t, p] : lived) {
+    const auto q = truth.find(t);
+    if (q == truth.end()) continue;
+    ++common;
+    EXPECT_NEAR(q->second.first, p.first, 1e-3) << "t=" << t;
+    EXPECT_NEAR(q->second.second, p.second, 1e-3) << "t=" << t;
+  }
+  EXPECT_EQ(common, static_cast<int>(lived.size()));
 }
 
 // Each conflict scenario really produces a collision of an ego that trusts
@@ -182,7 +240,7 @@ TEST(ClosedLoop, EachConflictScenarioCrashesAnEgoThatTrustsNone) {
     const char* scenario;
     int seed;
   };
-  for (const Case& c : {Case{"conflict_highway_brake", 2}, Case{"conflict_highway_cut_in", 2},
+  for (const Case& c : {Case{"conflict_highway_brake", 3}, Case{"conflict_highway_cut_in", 2},
                         Case{"conflict_merge_cut_in", 3}, Case{"conflict_urban_red_light", 1}}) {
     TempDir dir;
     const auto m = finished_run(c.scenario, c.seed, "none", dir, 25.0);
@@ -201,7 +259,7 @@ TEST(ClosedLoop, VehiclesRemovedAfterACollisionDoNotStopTheLoop) {
   text.replace(at, warn.size(), "collisions: {action: remove");
   const std::string scenario = dir.file("conflict_highway_brake.yaml");
   test::write_file(scenario, text);
-  const auto r = closed_loop(scenario, 2, "none", out.path().string(), 25.0);  // seed 2: none collides
+  const auto r = closed_loop(scenario, 3, "none", out.path().string(), 25.0);  // seed 3: none collides
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto m = read_json_file(out.file("metrics.json"));
   EXPECT_GE(collisions(m), 1) << m.dump();
@@ -269,6 +327,25 @@ TEST(ClosedLoop, ReplayingTheEgoCommandsReproducesItsTrajectory) {
     EXPECT_DOUBLE_EQ(a[k].y, b[k].y) << k;
     EXPECT_DOUBLE_EQ(a[k].commanded, b[k].commanded) << k;
   }
+}
+
+}  // namespace
+}  // namespace trajfuse::sim
+
+namespace trajfuse::sim {
+namespace {
+
+// Bad closed-loop requests are refused before any simulation, exit 2, one line naming the cause.
+TEST(ClosedLoop, AScriptedEgoSpeedOrAnOracleTruthForAnotherVariantIsABadRequest) {
+  TempDir dir;
+  const auto scripted = closed_loop(test::scenario_file("ego_platoon"), 1, "cv", dir.file("a"), 5.0);
+  EXPECT_EQ(scripted.exit_code, 2) << scripted.err;
+  EXPECT_NE(scripted.err.find("ego.speed_profile"), std::string::npos) << scripted.err;
+  const auto truth = closed_loop(test::scenario_file("conflict_highway_brake"), 1, "cv", dir.file("b"), 5.0,
+                                 "--oracle-truth " + dir.path().string());
+  EXPECT_EQ(truth.exit_code, 2) << truth.err;
+  EXPECT_NE(truth.err.find("--oracle-truth"), std::string::npos) << truth.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("b/manifest.json")));
 }
 
 }  // namespace

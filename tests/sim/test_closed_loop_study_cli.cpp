@@ -18,12 +18,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace test;
 
-const std::string kScenario = "conflict_highway_brake";
+const std::string kScenario = "conflict_urban_red_light";
 
-// 15 s recorded after the scenario's warm-up: the cut-in and its collision
-// happen within it for `none` (docs/scenarios.md).
+// 25 s recorded after the scenario's warm-up: the ego reaches junction r1c1
+// and the red-light runner within it, and `none` collides with it on seeds 1
+// and 2 (docs/closed_loop.md "What the tests show").
 CommandResult closed_loop(const std::string& args) {
-  return run_cli("closed-loop --scenario " + scenario_file(kScenario) + " --duration 15 --cache-dir " +
+  return run_cli("closed-loop --scenario " + scenario_file(kScenario) + " --duration 25 --cache-dir " +
                  test_cache_dir() + " --quiet " + args);
 }
 
@@ -78,7 +79,7 @@ TEST(ClosedLoopStudyCli, RunsChildrenAggregatesWritesTheManifestLastAndResumes) 
     EXPECT_NEAR(res["collisions_per_100km"].get<double>(), collisions / distance * 1e5, 1e-9) << v;
     EXPECT_NEAR(res["hard_brakes_per_100km"].get<double>(), hard / distance * 1e5, 1e-9) << v;
   }
-  // `none` crashes into the braking cut-in on some seed: the scenario measures something.
+  // `none` crashes into the red-light runner on some seed: the scenario measures something.
   EXPECT_GE(j["results"][0]["collisions"].get<int>(), 1);
   EXPECT_TRUE(fs::is_regular_file(out + "/figures/encounter_" + kScenario + ".svg"));
 

@@ -184,3 +184,43 @@ TEST(ClosedLoopConfig, UnknownKeyAndBadValuesAreErrorsNamingTheKey) {
 
 }  // namespace
 }  // namespace trajfuse::sim
+
+namespace trajfuse::sim {
+namespace {
+
+// A car crossing the ego's path at 20 m/s (along +y at x = 12.5, at y = 0 at
+// t = 1.25 s) is clear of the ego's footprint at both ticks around the
+// crossing (t = 1.0: y = -5, t = 1.5: y = +5; boxes 2.55 x 1.2 half extents
+// with the margin), so the tick check of method.md 10 sees no conflict and
+// raises no warning. It is in the ego's strip while |y| <= 3.75, i.e. for
+// t in [1.0625, 1.4375], where the ego at 10 m/s is at x = 10.6 .. 14.4,
+// well inside x = 12.5 +- (1.2 + 2.55).
+TEST(EgoController, ACarCrossingBetweenTwoTicksIsPlannedAgainst) {
+  std::vector<Point2> steps;
+  for (int k = 1; k <= 6; ++k) steps.emplace_back(12.5, 20.0 * (0.5 * k - 1.25));
+  const FootprintPath crossing{Point2(12.5, -25.0), M_PI / 2, steps, 4.5, 1.8};
+  const FootprintPath others[] = {crossing};
+  const EgoSituation s = ego_at_origin(10.0);
+
+  PlannerConfig ticks_only = planner(10.0);
+  ticks_only.check_substeps = 1;
+  const EgoDecision blind = EgoController(ticks_only, WarningConfig{}, 0.5, 0.1).decide(s, straight_path(), others);
+  EXPECT_EQ(blind.conflict_step, 0);
+  EXPECT_DOUBLE_EQ(blind.chosen_accel, 0.0);  // drives into it
+
+  PlannerConfig fine = planner(10.0);
+  fine.check_substeps = 5;
+  const EgoDecision d = EgoController(fine, WarningConfig{}, 0.5, 0.1).decide(s, straight_path(), others);
+  EXPECT_EQ(d.conflict_step, 0);  // the warning still follows the ticks
+  EXPECT_FALSE(d.warning);
+  // Free needs the ego's centre at x <= 12.5 - 3.75 = 8.75 until t = 1.4375.
+  // Travelled with cap a (v_n = 10 - 0.1 a n, 0.1 s steps): tick 2 (n = 10)
+  // 0.1 (100 - 5.5 a), tick 3 (n = 15) 0.1 (150 - 12 a); at t = 1.2 and 1.3
+  // (sub-steps 2 and 3 of tick 3, where |y| = 1) interpolated between them.
+  // a = 4: 7.8 and 10.2 m -> 8.76 m at t = 1.2: conflict.
+  // a = 6: 6.7 and 7.8 m -> at most 7.8 m: free. So the first free cap is -6.
+  EXPECT_DOUBLE_EQ(d.chosen_accel, -6.0);
+}
+
+}  // namespace
+}  // namespace trajfuse::sim
