@@ -173,7 +173,10 @@ class SceneWindows {
     s.width = p_now.width.value_or(0.0);
     add_neighbors(ref.track, p_now, t_obs, s);
     if (ctx_.map != nullptr) s.map = ctx_.map->lanes_ahead(p_now);
-    s.ego_future = ego_future(t);
+    // The ego's own sample has no other ego: its "ego future" would be its
+    // own future, the very target, which a network could learn to copy.
+    const bool is_ego = std::find(ego_tracks_.begin(), ego_tracks_.end(), ref.track) != ego_tracks_.end();
+    if (!is_ego) s.ego_future = ego_future(t);
     const Regime regime = label_regime(truth_history, s.future, c_.dt, c_.regime);
     s.regime = std::string(regime_name(regime));
     return regime;

@@ -164,6 +164,9 @@ TEST(Windows, EgoFutureIsTheEgoTruthFutureAtTheSameTimes) {
   ASSERT_EQ(samples[0].ego_future->size(), 6u);
   EXPECT_DOUBLE_EQ((*samples[0].ego_future)[0].x(), 7.0 * 4.0);
   EXPECT_DOUBLE_EQ((*samples[0].ego_future)[5].x(), 7.0 * 6.5);
+  // The ego's own sample carries no ego future (it would be its own truth).
+  ASSERT_EQ(samples[1].agent, "ego");
+  EXPECT_FALSE(samples[1].ego_future.has_value());
 }
 
 TEST(Windows, EgoFutureIsAbsentWhenTheEgoTrackEndsEarly) {
