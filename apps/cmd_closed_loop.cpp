@@ -164,6 +164,7 @@ int run_closed_loop_command(const ClosedLoopOptions& opt) {
   req.external_command = opt.external;
   req.cache_dir = opt.cache_dir;
   req.duration = opt.duration;
+  req.executable = self_executable();
   if (!opt.quiet) req.progress = [](const std::string& line) { std::cerr << "trajfuse closed-loop: " << line << '\n'; };
   const sim::StudyPlan plan = sim::plan_study(req);  // everything validated before anything runs
 

@@ -92,12 +92,6 @@ void check_same_inputs(const std::string& dir, const Json& now) {
   }
 }
 
-std::string self_executable() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("/proc/self/exe") : p.string();
-}
-
 }  // namespace
 
 std::vector<std::uint64_t> parse_seed_range(const std::string& text) {
@@ -205,7 +199,8 @@ StudyPlan plan_study(const StudyRequest& r) {
   p.bootstrap_seed = r.bootstrap_resamples > 0 ? r.bootstrap_seed : eval_defaults.bootstrap_seed;
   p.bootstrap_confidence = r.bootstrap_confidence > 0 ? r.bootstrap_confidence : eval_defaults.bootstrap_confidence;
 
-  const std::string exe = r.executable.empty() ? self_executable() : r.executable;
+  if (r.executable.empty()) throw RuntimeFailure("closed-loop study: no trajfuse executable to run the runs with");
+  const std::string& exe = r.executable;
   const fs::path root = fs::absolute(r.out_dir).lexically_normal();
   for (std::size_t i = 0; i < p.scenario_names.size(); ++i) {
     for (const auto& v : p.variants) {
