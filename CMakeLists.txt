@@ -49,14 +49,26 @@ if(NOT TRAJFUSE_GIT_COMMIT)
 endif()
 configure_file(predictor/version.hpp.in ${CMAKE_BINARY_DIR}/generated/predictor/version.hpp @ONLY)
 
+# One folder and one library per subsystem; dependencies point one way
+# (docs/architecture.md). Only sim/ and the SUMO half of closedloop/ link libsumo.
+include(cmake/trajfuse_library.cmake)
 add_subdirectory(predictor)
+add_subdirectory(common)
+add_subdirectory(formats)
 add_subdirectory(eval)
+add_subdirectory(scenario)
 if(TRAJFUSE_WITH_SUMO)
   set(SUMO_DIR /usr/share/sumo/cmake CACHE PATH "Where SUMOConfig.cmake lives (Debian package sumo)")
   find_package(SUMO CONFIG REQUIRED)
   add_subdirectory(sim)
 endif()
+add_subdirectory(closedloop)
+add_subdirectory(studies)
 add_subdirectory(apps)
+# Fails the build when a file includes across a forbidden edge of the folder graph.
+add_custom_target(trajfuse_check_layout ALL
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layout.cmake
+  COMMENT "Checking the include graph (docs/architecture.md)" VERBATIM)
 if(TRAJFUSE_PYTHON)
   add_subdirectory(python)
 endif()

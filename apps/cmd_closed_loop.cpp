@@ -1,5 +1,5 @@
 // trajfuse closed-loop: scenarios x seeds x predictor variants in closed loop
-// (sim/closed_loop_study.hpp), one run in this process (sim/closed_loop.hpp),
+// (studies/closed_loop_study.hpp), one run in this process (closedloop/closed_loop.hpp),
 // or the replay of a recorded run's ego commands (docs/closed_loop.md).
 #include "apps/command.hpp"
 
@@ -19,12 +19,12 @@
 #include "predictor/json_io.hpp"
 #include "predictor/online_chain.hpp"
 #include "apps/self_executable.hpp"
-#include "sim/closed_loop.hpp"
-#include "sim/closed_loop_study.hpp"
-#include "sim/closed_loop_study_runs.hpp"
-#include "sim/oracle_truth.hpp"
-#include "sim/scenario.hpp"
-#include "sim/sim_config.hpp"
+#include "closedloop/closed_loop.hpp"
+#include "studies/closed_loop_study.hpp"
+#include "studies/closed_loop_study_runs.hpp"
+#include "closedloop/oracle_truth.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/sim_config.hpp"
 
 namespace trajfuse::cli {
 
@@ -121,7 +121,7 @@ int run_replay(const ClosedLoopOptions& opt) {
   return 0;
 }
 
-// The truth of an oracle run: iterated recorded-truth runs (sim/oracle_truth.hpp)
+// The truth of an oracle run: iterated recorded-truth runs (closedloop/oracle_truth.hpp)
 // in OUT/oracle_iterations/; only the last one, the final run's truth, is kept.
 std::string oracle_fixed_point(const ClosedLoopOptions& opt, const sim::PlannedRun& r, sim::ClosedLoopRunOptions& o) {
   sim::OracleIterationRequest req;

@@ -12,7 +12,7 @@
 #include "eval/eval_config.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/evaluation_input.hpp"
-#include "eval/hash.hpp"
+#include "common/hash.hpp"
 #include "eval/report.hpp"
 #include "predictor/checkpoint.hpp"
 #include "predictor/errors.hpp"
@@ -152,7 +152,7 @@ int run_evaluate(const EvaluateOptions& opt) {
   const std::string summary = write_report(opt.out, ev, in, config, resolved);
   timing["report_s"] = clock.lap();
   timing["samples"] = ev.table.rows();
-  // Timings live apart from the byte-identical outputs (architecture.md).
+  // Timings live apart from the byte-identical outputs (docs/architecture.md).
   write_text_file_atomic((std::filesystem::path(opt.out) / "timing.json").string(), dump_json(timing) + "\n");
   std::cout << summary;
   return 0;

@@ -1,5 +1,5 @@
 // trajfuse fuse: fusion checkpoint + samples + baseline predictions -> fused
-// predictions JSONL (architecture.md, "Fused output"), world frame.
+// predictions JSONL (docs/architecture.md, "Fused output"), world frame.
 #include <cmath>
 #include <cstdio>
 #include <memory>

@@ -1,8 +1,7 @@
 // trajfuse merge: shard outputs of a sweep -> the single-machine summary
-// (sim/sweep_merge.hpp, docs/sweeps.md).
+// (studies/sweep_merge.hpp, docs/sweeps.md).
 #include "apps/command.hpp"
 
-#ifdef TRAJFUSE_WITH_SUMO
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -10,7 +9,7 @@
 #include <vector>
 
 #include "predictor/errors.hpp"
-#include "sim/sweep_merge.hpp"
+#include "studies/sweep_merge.hpp"
 
 namespace trajfuse::cli {
 
@@ -40,15 +39,3 @@ void add_merge_command(CLI::App& app, CommandSet& commands) {
 }
 
 }  // namespace trajfuse::cli
-
-#else  // built without the SUMO harness (TRAJFUSE_WITH_SUMO=OFF)
-#include "predictor/errors.hpp"
-
-namespace trajfuse::cli {
-void add_merge_command(CLI::App& app, CommandSet& commands) {
-  CLI::App* sub = app.add_subcommand("merge", "join sweep shards (needs SUMO)");
-  sub->allow_extras();
-  commands.add(sub, []() -> int { throw RuntimeFailure("this trajfuse was built without SUMO (TRAJFUSE_WITH_SUMO=OFF)"); });
-}
-}  // namespace trajfuse::cli
-#endif

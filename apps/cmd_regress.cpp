@@ -2,7 +2,6 @@
 // (retraining included) and compares its metrics with the committed reference.
 #include "apps/command.hpp"
 
-#ifdef TRAJFUSE_WITH_SUMO
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -14,9 +13,9 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
-#include "sim/regression_suite.hpp"
-#include "sim/study_pipeline.hpp"
-#include "sim/study_report.hpp"
+#include "studies/regression_suite.hpp"
+#include "studies/study_pipeline.hpp"
+#include "studies/study_report.hpp"
 
 namespace trajfuse::cli {
 
@@ -112,15 +111,3 @@ void add_regress_command(CLI::App& app, CommandSet& commands) {
 }
 
 }  // namespace trajfuse::cli
-
-#else
-#include "predictor/errors.hpp"
-
-namespace trajfuse::cli {
-void add_regress_command(CLI::App& app, CommandSet& commands) {
-  CLI::App* sub = app.add_subcommand("regress", "CI gate (needs SUMO)");
-  sub->allow_extras();
-  commands.add(sub, []() -> int { throw RuntimeFailure("this trajfuse was built without SUMO (TRAJFUSE_WITH_SUMO=OFF)"); });
-}
-}  // namespace trajfuse::cli
-#endif

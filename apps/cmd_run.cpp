@@ -1,8 +1,7 @@
 // trajfuse run: the whole study on built-in scenarios -> one report
-// (sim/study_pipeline.hpp, docs/run.md).
+// (studies/study_pipeline.hpp, docs/run.md).
 #include "apps/command.hpp"
 
-#ifdef TRAJFUSE_WITH_SUMO
 #include <unistd.h>
 
 #include <filesystem>
@@ -12,8 +11,8 @@
 
 #include "apps/self_executable.hpp"
 #include "predictor/errors.hpp"
-#include "sim/study_config.hpp"
-#include "sim/study_pipeline.hpp"
+#include "studies/study_config.hpp"
+#include "studies/study_pipeline.hpp"
 
 namespace trajfuse::cli {
 
@@ -55,15 +54,3 @@ void add_run_command(CLI::App& app, CommandSet& commands) {
 }
 
 }  // namespace trajfuse::cli
-
-#else  // built without the SUMO harness
-#include "predictor/errors.hpp"
-
-namespace trajfuse::cli {
-void add_run_command(CLI::App& app, CommandSet& commands) {
-  CLI::App* sub = app.add_subcommand("run", "the whole study (needs SUMO)");
-  sub->allow_extras();
-  commands.add(sub, []() -> int { throw RuntimeFailure("this trajfuse was built without SUMO (TRAJFUSE_WITH_SUMO=OFF)"); });
-}
-}  // namespace trajfuse::cli
-#endif

@@ -12,8 +12,8 @@
 #include <string>
 
 #include "predictor/errors.hpp"
-#include "sim/scenario.hpp"
-#include "sim/scenario_overrides.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/scenario_overrides.hpp"
 #include "sim/simulate.hpp"
 
 namespace trajfuse::cli {

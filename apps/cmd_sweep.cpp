@@ -1,8 +1,7 @@
 // trajfuse sweep: many runs as separate processes, sharded for a cluster
-// (sim/sweep_runner.hpp, docs/sweeps.md).
+// (studies/sweep_runner.hpp, docs/sweeps.md).
 #include "apps/command.hpp"
 
-#ifdef TRAJFUSE_WITH_SUMO
 #include <unistd.h>
 
 #include <filesystem>
@@ -12,10 +11,10 @@
 
 #include "apps/self_executable.hpp"
 #include "predictor/errors.hpp"
-#include "sim/sweep_grid.hpp"
-#include "sim/sweep_runner.hpp"
-#include "sim/sweep_shard.hpp"
-#include "sim/sweep_slurm.hpp"
+#include "studies/sweep_grid.hpp"
+#include "studies/sweep_runner.hpp"
+#include "studies/sweep_shard.hpp"
+#include "studies/sweep_slurm.hpp"
 
 namespace trajfuse::cli {
 
@@ -82,15 +81,3 @@ void add_sweep_command(CLI::App& app, CommandSet& commands) {
 }
 
 }  // namespace trajfuse::cli
-
-#else  // built without the SUMO harness (TRAJFUSE_WITH_SUMO=OFF)
-#include "predictor/errors.hpp"
-
-namespace trajfuse::cli {
-void add_sweep_command(CLI::App& app, CommandSet& commands) {
-  CLI::App* sub = app.add_subcommand("sweep", "a grid of runs (needs SUMO)");
-  sub->allow_extras();
-  commands.add(sub, []() -> int { throw RuntimeFailure("this trajfuse was built without SUMO (TRAJFUSE_WITH_SUMO=OFF)"); });
-}
-}  // namespace trajfuse::cli
-#endif

@@ -1,5 +1,5 @@
 // nuScenes import cost on a scaled synthetic fixture in the devkit's layout
-// (tests/eval/nuscenes_fixture.*): read + validate tables, build tracks, and
+// (tests/formats/nuscenes_fixture.*): read + validate tables, build tracks, and
 // windows. Reports annotations/s and the process's peak RSS so that the
 // v1.0-trainval cost (about 1.17 M annotations, 2.6 M sample_data and ego_pose
 // records) can be extrapolated (bench/README.import.md).
@@ -8,12 +8,12 @@
 
 #include <filesystem>
 
-#include "eval/nuscenes_agents.hpp"
-#include "eval/nuscenes_reader.hpp"
-#include "eval/windows.hpp"
+#include "formats/nuscenes_agents.hpp"
+#include "formats/nuscenes_reader.hpp"
+#include "formats/windows.hpp"
 // The fixture writer is a test helper; the benchmark compiles it in directly
 // so that the two share one writer of the table layout.
-#include "tests/eval/nuscenes_fixture.cpp"  // NOLINT(bugprone-suspicious-include)
+#include "tests/formats/nuscenes_fixture.cpp"  // NOLINT(bugprone-suspicious-include)
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <cstdlib>
 #include <memory>
 
-#include "sim/compiler.hpp"
+#include "scenario/compiler.hpp"
 #include "sim/recorder.hpp"
 #include "sim/run.hpp"
 #include "sim/session.hpp"

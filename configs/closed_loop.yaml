@@ -1,4 +1,4 @@
-# Closed-loop runs (trajfuse closed-loop; sim/closed_loop_config.hpp holds the
+# Closed-loop runs (trajfuse closed-loop; closedloop/closed_loop_config.hpp holds the
 # same defaults and a test checks that this file states exactly them).
 planner:
   desired_speed: 0.0        # m/s; 0 = the speed limit of the ego's current lane

@@ -1,4 +1,4 @@
-# The SUMO harness (sim/sim_config.hpp): what every scenario shares.
+# The SUMO harness (scenario/sim_config.hpp): what every scenario shares.
 # Scenario-specific parameters live in scenarios/*.yaml.
 
 sumo:

@@ -1,30 +1,3 @@
-# The evaluation library: windows, metrics, regimes, warnings, reports, importers.
-file(GLOB TRAJFUSE_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(TRAJFUSE_EVAL_SOURCES)
-  add_library(trajfuse_eval ${TRAJFUSE_EVAL_SOURCES})
-else()
-  add_library(trajfuse_eval INTERFACE)
-endif()
-if(TRAJFUSE_EVAL_SOURCES)
-  target_link_libraries(trajfuse_eval PUBLIC trajfuse_predictor PRIVATE trajfuse_warnings)
-else()
-  target_link_libraries(trajfuse_eval INTERFACE trajfuse_predictor)
-endif()
-
-# The nuScenes devkit's scene lists (eval/data/nuscenes_splits/*.txt) compiled into
-# trajfuse_eval at build time: a changed list regenerates the source, and the
-# binary needs no data file at run time (docs/datasets.md, "Splits").
-if(TRAJFUSE_EVAL_SOURCES)
-  set(TRAJFUSE_SPLIT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data/nuscenes_splits)
-  set(TRAJFUSE_SPLIT_LISTS train val mini_train mini_val)
-  set(TRAJFUSE_SPLIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/nuscenes_split_data.cpp)
-  list(TRANSFORM TRAJFUSE_SPLIT_LISTS PREPEND ${TRAJFUSE_SPLIT_DIR}/ OUTPUT_VARIABLE TRAJFUSE_SPLIT_FILES)
-  list(TRANSFORM TRAJFUSE_SPLIT_FILES APPEND .txt)
-  list(JOIN TRAJFUSE_SPLIT_LISTS "," TRAJFUSE_SPLIT_ARG)
-  add_custom_command(OUTPUT ${TRAJFUSE_SPLIT_CPP}
-    COMMAND ${CMAKE_COMMAND} -DDIR=${TRAJFUSE_SPLIT_DIR} -DLISTS=${TRAJFUSE_SPLIT_ARG} -DOUT=${TRAJFUSE_SPLIT_CPP}
-      -P ${TRAJFUSE_SPLIT_DIR}/embed_splits.cmake
-    DEPENDS ${TRAJFUSE_SPLIT_FILES} ${TRAJFUSE_SPLIT_DIR}/embed_splits.cmake
-    COMMENT "Embedding the nuScenes scene lists" VERBATIM)
-  target_sources(trajfuse_eval PRIVATE ${TRAJFUSE_SPLIT_CPP})
-endif()
+# Scoring: metrics, regimes, collision warnings, reports and figures, the
+# regression gate's comparison. No libsumo.
+trajfuse_library(trajfuse_eval PUBLIC trajfuse_formats)

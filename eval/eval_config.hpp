@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/regime.hpp"
+#include "formats/regime.hpp"
 #include "eval/warnings.hpp"
 
 namespace trajfuse {

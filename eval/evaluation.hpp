@@ -18,7 +18,7 @@
 #include "eval/bootstrap.hpp"
 #include "eval/eval_config.hpp"
 #include "eval/evaluation_input.hpp"
-#include "eval/regime.hpp"
+#include "formats/regime.hpp"
 #include "eval/warnings_offline.hpp"
 #include "predictor/predictor_config.hpp"
 

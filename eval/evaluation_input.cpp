@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "eval/evaluation_json.hpp"
-#include "eval/hash.hpp"
+#include "common/hash.hpp"
 #include "predictor/errors.hpp"
 
 namespace trajfuse {

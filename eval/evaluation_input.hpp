@@ -14,7 +14,7 @@
 
 namespace trajfuse {
 
-// What evaluation needs of a sample (architecture.md "Sample"); the other
+// What evaluation needs of a sample (docs/architecture.md "Sample"); the other
 // fields (neighbours, map, ...) are skipped when reading.
 struct EvalSample {
   std::string id;

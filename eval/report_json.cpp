@@ -2,8 +2,8 @@
 #include <charconv>
 #include <cmath>
 
-#include "eval/csv_field.hpp"
-#include "eval/hash.hpp"
+#include "formats/csv_field.hpp"
+#include "common/hash.hpp"
 #include "eval/report.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/mode_candidates.hpp"

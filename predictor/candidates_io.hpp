@@ -1,5 +1,5 @@
 #pragma once
-// JSON forms of `trajfuse candidates` (architecture.md): history records in,
+// JSON forms of `trajfuse candidates` (docs/architecture.md): history records in,
 // candidate records out, in the input's frame.
 #include <nlohmann/json.hpp>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Error kinds that carry their exit code (architecture.md, "Command line").
+// Error kinds that carry their exit code (docs/architecture.md, "Command line").
 // Libraries throw these with full context; only the CLI prints and exits.
 #include <stdexcept>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// One interface for every baseline predictor (architecture.md): all agents of
+// One interface for every baseline predictor (docs/architecture.md): all agents of
 // one tick in, K trajectories with probabilities per agent out. The agents
 // are Samples because a sample carries exactly what a predictor may look at:
 // the target's history, its neighbours, the map ahead and the ego's plan. The

@@ -1,6 +1,6 @@
 #pragma once
 // The sample and prediction value types that cross components, and their
-// JSON Lines forms (architecture.md, "File formats"). World frame throughout.
+// JSON Lines forms (docs/architecture.md, "File formats"). World frame throughout.
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>

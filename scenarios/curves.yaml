@@ -1,6 +1,6 @@
 # A winding road: for every radius a left and a right bend, straights between.
 # Every key is listed with its value: these are the built-in defaults of the
-# family (sim/scenario.cpp), see docs/scenarios.md.
+# family (scenario/scenario.cpp), see docs/scenarios.md.
 name: curves
 family: curves
 description: "a winding road with left and right bends of several radii"

@@ -1,6 +1,6 @@
 # Multi-lane motorway in free flow, with injected hard braking, acceleration
 # bursts and cut-ins (docs/scenarios.md). Every key is listed with its value;
-# these are the built-in defaults of the family (sim/scenario.cpp).
+# these are the built-in defaults of the family (scenario/scenario.cpp).
 name: highway
 family: highway
 description: "multi-lane motorway, free flow with injected hard braking and acceleration bursts"

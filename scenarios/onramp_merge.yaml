@@ -1,7 +1,7 @@
 # An on-ramp joining a two-lane road through an acceleration lane: ramp
 # vehicles accelerate and cut in.
 # Every key is listed with its value: these are the built-in defaults of the
-# family (sim/scenario.cpp), see docs/scenarios.md.
+# family (scenario/scenario.cpp), see docs/scenarios.md.
 name: onramp_merge
 family: onramp_merge
 description: "on-ramp traffic accelerating along an acceleration lane and cutting in"

@@ -1,6 +1,6 @@
 # A single-lane roundabout with four two-way arms.
 # Every key is listed with its value: these are the built-in defaults of the
-# family (sim/scenario.cpp), see docs/scenarios.md.
+# family (scenario/scenario.cpp), see docs/scenarios.md.
 name: roundabout
 family: roundabout
 description: "a single-lane roundabout with four arms"

@@ -1,6 +1,6 @@
 # Dense traffic upstream of a lane drop: queues and stop-and-go shock waves.
 # Every key is listed with its value: these are the built-in defaults of the
-# family (sim/scenario.cpp), see docs/scenarios.md.
+# family (scenario/scenario.cpp), see docs/scenarios.md.
 name: stop_and_go
 family: stop_and_go
 description: "dense traffic upstream of a lane drop: queues and shock waves"

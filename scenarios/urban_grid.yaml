@@ -1,7 +1,7 @@
 # A signalised 3 x 3 grid: left and right turns, straight traffic, red lights
 # and right-of-way violations.
 # Every key is listed with its value: these are the built-in defaults of the
-# family (sim/scenario.cpp), see docs/scenarios.md.
+# family (scenario/scenario.cpp), see docs/scenarios.md.
 name: urban_grid
 family: urban_grid
 description: "signalised grid with left and right turns and straight traffic"

@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "eval/tracks_csv.hpp"
+#include "formats/tracks_csv.hpp"
 #include "predictor/sample.hpp"
 
 namespace trajfuse::sim {

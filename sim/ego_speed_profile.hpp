@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "sim/rng.hpp"
-#include "sim/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/session.hpp"
 
 namespace trajfuse::sim {

@@ -7,8 +7,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "eval/windows.hpp"
-#include "sim/sim_config.hpp"
+#include "formats/windows.hpp"
+#include "scenario/sim_config.hpp"
 
 namespace trajfuse::sim {
 

@@ -1,13 +1,13 @@
 #pragma once
 // The recorder: every vehicle's state at every recording tick, as tracks
-// (eval/tracks_csv.hpp). A vehicle that vanishes for a tick or teleports
+// (formats/tracks_csv.hpp). A vehicle that vanishes for a tick or teleports
 // starts a new track "<id>~<k>" (k = 1, 2, ...), so no track has a gap.
 #include <cstdint>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
-#include "eval/tracks_csv.hpp"
+#include "formats/tracks_csv.hpp"
 #include "sim/session.hpp"
 
 namespace trajfuse::sim {

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "eval/tracks_csv.hpp"
-#include "sim/compiler.hpp"
+#include "formats/tracks_csv.hpp"
+#include "scenario/compiler.hpp"
 #include "sim/lane_graph.hpp"
-#include "sim/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/session.hpp"
-#include "sim/sim_config.hpp"
+#include "scenario/sim_config.hpp"
 
 namespace trajfuse::sim {
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <regex>
 
-#include "sim/process.hpp"
+#include "common/process.hpp"
 
 namespace trajfuse::sim {
 

@@ -10,7 +10,7 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
-#include "eval/hash.hpp"
+#include "common/hash.hpp"
 #include "sim/ego_sample_filter.hpp"
 
 namespace trajfuse::sim {

@@ -1,7 +1,7 @@
 #pragma once
 // `trajfuse simulate`: one scenario, one seed -> an output folder with
-//   tracks.csv     every vehicle at every recording tick (eval/tracks_csv.hpp)
-//   samples.jsonl  the windows (eval/windows.hpp), format trajfuse.samples/1
+//   tracks.csv     every vehicle at every recording tick (formats/tracks_csv.hpp)
+//   samples.jsonl  the windows (formats/windows.hpp), format trajfuse.samples/1
 //   timing.json    wall-clock times and host (the only non-deterministic file)
 //   manifest.json  format trajfuse.simulate/1: scenario, seed, SUMO version,
 //                  provenance, counts per regime; written last, so a folder
@@ -11,10 +11,10 @@
 #include <functional>
 #include <string>
 
-#include "eval/windows.hpp"
+#include "formats/windows.hpp"
 #include "sim/run.hpp"
-#include "sim/scenario.hpp"
-#include "sim/sim_config.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/sim_config.hpp"
 
 namespace trajfuse::sim {
 

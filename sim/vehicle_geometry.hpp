@@ -1,5 +1,5 @@
 #pragma once
-// SUMO's vehicle conventions -> trajfuse's (architecture.md: world frame,
+// SUMO's vehicle conventions -> trajfuse's (docs/architecture.md: world frame,
 // radians counter-clockwise from +x, positions of the vehicle's centre).
 #include "predictor/math.hpp"
 #include "predictor/types.hpp"

@@ -2,14 +2,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-function(trajfuse_test_suite name dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+# A few large GoogleTest executables (each link costs build time), each made of
+# the test folders that mirror the library folders:
+#   trajfuse_test_suite(<name> DIRS <test folders...> LIBS <libraries...>)
+function(trajfuse_test_suite name)
+  cmake_parse_arguments(ARG "" "" "DIRS;LIBS" ${ARGN})
+  set(sources "")
+  foreach(dir IN LISTS ARG_DIRS)
+    file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    list(APPEND sources ${dir_sources})
+  endforeach()
   if(NOT sources)
     return()
   endif()
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
     yaml-cpp trajfuse_warnings)
   target_compile_definitions(${name} PRIVATE
     TRAJFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -19,11 +27,11 @@ function(trajfuse_test_suite name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-trajfuse_test_suite(test_predictor predictor trajfuse_predictor)
-trajfuse_test_suite(test_eval eval trajfuse_eval)
-trajfuse_test_suite(test_apps apps trajfuse_predictor)
+trajfuse_test_suite(test_predictor DIRS predictor LIBS trajfuse_predictor)
+trajfuse_test_suite(test_eval DIRS common formats eval apps LIBS trajfuse_eval)
 if(TRAJFUSE_WITH_SUMO)
-  trajfuse_test_suite(test_sim sim trajfuse_sim)
+  trajfuse_test_suite(test_sim DIRS scenario sim closedloop studies
+    LIBS trajfuse_studies trajfuse_closedloop_sumo trajfuse_sim)
   # A sweep as a Slurm job array on a one-node cluster the script starts and
   # stops itself (needs slurm-wlm and munge: scripts/install-deps.sh).
   foreach(mode complete failed-shard)

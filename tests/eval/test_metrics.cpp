@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "eval/bootstrap.hpp"
-#include "eval/hash.hpp"
+#include "common/hash.hpp"
 #include "eval/metrics.hpp"
 
 namespace trajfuse {

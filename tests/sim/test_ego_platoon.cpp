@@ -8,14 +8,14 @@
 #include <functional>
 #include <map>
 
-#include "eval/tracks_csv.hpp"
+#include "formats/tracks_csv.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/sample.hpp"
 #include "sim/ego_sample_filter.hpp"
 #include "sim/ego_speed_profile.hpp"
-#include "sim/scenario.hpp"
-#include "tests/sim/sim_test_support.hpp"
+#include "scenario/scenario.hpp"
+#include "tests/support/sim_test_support.hpp"
 
 namespace trajfuse::sim {
 namespace {

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "predictor/sample.hpp"
-#include "tests/sim/sim_test_support.hpp"
+#include "tests/support/sim_test_support.hpp"
 
 namespace trajfuse::sim {
 namespace {

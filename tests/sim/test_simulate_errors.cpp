@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "tests/sim/sim_test_support.hpp"
+#include "tests/support/sim_test_support.hpp"
 
 namespace trajfuse::sim {
 namespace {

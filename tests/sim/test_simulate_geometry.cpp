@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "eval/tracks_csv.hpp"
+#include "formats/tracks_csv.hpp"
 #include "predictor/math.hpp"
 #include "predictor/sample.hpp"
-#include "tests/sim/sim_test_support.hpp"
+#include "tests/support/sim_test_support.hpp"
 
 namespace trajfuse::sim {
 namespace {

@@ -2,9 +2,9 @@
 // jump in it but a new track "<id>~1" after the gap, and no sample spans it.
 #include <gtest/gtest.h>
 
-#include "eval/tracks_csv.hpp"
+#include "formats/tracks_csv.hpp"
 #include "predictor/sample.hpp"
-#include "tests/sim/sim_test_support.hpp"
+#include "tests/support/sim_test_support.hpp"
 
 namespace trajfuse::sim {
 namespace {

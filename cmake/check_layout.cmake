@@ -1,0 +1,43 @@
+# Fails when a source includes a header across a forbidden edge of the folder
+# graph (docs/architecture.md, "What may include what"). Run as
+#   cmake -DROOT=<repository> -P cmake/check_layout.cmake
+# at every build (target trajfuse_check_layout), so a forbidden include stops
+# the build where it appears, naming file, line and header.
+set(allowed_predictor predictor)
+set(allowed_common common predictor)
+set(allowed_formats formats common predictor)
+set(allowed_eval eval formats common predictor)
+set(allowed_scenario scenario formats common predictor)
+set(allowed_sim sim scenario formats common predictor)
+set(allowed_closedloop closedloop sim scenario eval formats common predictor)
+set(allowed_studies studies closedloop scenario eval formats common predictor)
+# libsumo: the harness, and the one file of the closed loop that drives it.
+set(libsumo_allowed sim closedloop/closed_loop.cpp)
+set(project_folders predictor common formats eval scenario sim closedloop studies apps python tests bench)
+
+set(errors "")
+foreach(folder predictor common formats eval scenario sim closedloop studies)
+  file(GLOB files RELATIVE ${ROOT} ${ROOT}/${folder}/*.cpp ${ROOT}/${folder}/*.hpp)
+  foreach(rel IN LISTS files)
+    file(STRINGS ${ROOT}/${rel} lines REGEX "^[ \t]*#[ \t]*include")
+    foreach(line IN LISTS lines)
+      if(line MATCHES "#[ \t]*include[ \t]*\"([a-z_]+)/[^\"]+\"")
+        set(target ${CMAKE_MATCH_1})
+        list(FIND project_folders ${target} is_project)
+        list(FIND allowed_${folder} ${target} ok)
+        if(is_project GREATER_EQUAL 0 AND ok EQUAL -1)
+          string(APPEND errors "${rel}: includes ${target}/ (${folder}/ may include: ${allowed_${folder}})\n")
+        endif()
+      elseif(line MATCHES "#[ \t]*include[ \t]*<libsumo/")
+        list(FIND libsumo_allowed ${folder} ok_folder)
+        list(FIND libsumo_allowed ${rel} ok_file)
+        if(ok_folder EQUAL -1 AND ok_file EQUAL -1)
+          string(APPEND errors "${rel}: includes libsumo (only ${libsumo_allowed} may)\n")
+        endif()
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+if(errors)
+  message(FATAL_ERROR "forbidden includes (docs/architecture.md):\n${errors}")
+endif()

@@ -1,0 +1,171 @@
+#include "common/process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <deque>
+#include <cstring>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "predictor/errors.hpp"
+
+extern char** environ;
+
+namespace trajfuse::sim {
+
+int run_process(const std::vector<std::string>& argv, const std::string& log_path) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    // SUMO's tools are the programs users most often lack; say where they come from.
+    const std::string name = argv[0].substr(argv[0].find_last_of('/') + 1);
+    const bool sumo_tool = name == "netconvert" || name == "netgenerate" || name == "sumo" || name == "duarouter";
+    throw RuntimeFailure("cannot run '" + argv[0] + "': " + std::strerror(rc) +
+                         (sumo_tool ? " (it comes with the Debian package sumo)" : ""));
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw RuntimeFailure("waiting for '" + argv[0] + "' failed: " + std::strerror(errno));
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+std::string last_error_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last, error;
+  bool in_error = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos) continue;
+    last = line;
+    if (line.rfind("Error", 0) == 0) {
+      error = line;
+      in_error = true;
+    } else if (in_error && first > 0) {
+      error += "; " + line.substr(first);
+    } else {
+      in_error = false;
+    }
+  }
+  return error.empty() ? last : error;
+}
+
+ScopedOutputCapture::ScopedOutputCapture(const std::string& path) {
+  if (path.empty()) return;
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd < 0) return;
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  saved_out_ = ::dup(STDOUT_FILENO);
+  saved_err_ = ::dup(STDERR_FILENO);
+  ::dup2(fd, STDOUT_FILENO);
+  ::dup2(fd, STDERR_FILENO);
+  ::close(fd);
+}
+
+ScopedOutputCapture::~ScopedOutputCapture() {
+  if (saved_out_ < 0) return;
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  ::dup2(saved_out_, STDOUT_FILENO);
+  ::dup2(saved_err_, STDERR_FILENO);
+  ::close(saved_out_);
+  ::close(saved_err_);
+}
+
+ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) {
+  // Everything the child touches is prepared before fork(): after it only
+  // async-signal-safe calls are allowed.
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw RuntimeFailure("cannot start '" + argv[0] + "': " + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
+    const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    const int null_in = ::open("/dev/null", O_RDONLY);
+    if (log >= 0) {
+      ::dup2(log, STDOUT_FILENO);
+      ::dup2(log, STDERR_FILENO);
+    }
+    if (null_in >= 0) ::dup2(null_in, STDIN_FILENO);
+    ::execv(args[0], args.data());
+    const char msg[] = "cannot execute the program\n";
+    [[maybe_unused]] const auto w = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // also here, so kill_group() works before the child ran
+  pid_ = pid;
+}
+
+ChildProcess::~ChildProcess() {
+  if (pid_ < 0 || ended_) return;
+  kill_group(SIGKILL);
+  int status = 0;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+bool ChildProcess::poll() {
+  if (ended_) return true;
+  int status = 0;
+  const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+  if (r == 0 || (r < 0 && errno == EINTR)) return false;
+  ended_ = true;
+  if (r < 0) {
+    exit_code_ = 128;
+  } else if (WIFEXITED(status)) {
+    exit_code_ = WEXITSTATUS(status);
+  } else {
+    exit_code_ = 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  }
+  // Whatever the job left running in its group (a tool it started) goes with it.
+  ::kill(-pid_, SIGKILL);
+  return true;
+}
+
+void ChildProcess::kill_group(int signal) {
+  if (pid_ > 0 && !ended_) ::kill(-pid_, signal);
+}
+
+std::string tail_lines(const std::string& path, int count) {
+  std::ifstream in(path);
+  std::deque<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    lines.push_back(line);
+    if (static_cast<int>(lines.size()) > count) lines.pop_front();
+  }
+  std::string out;
+  for (const auto& l : lines) out += (out.empty() ? "" : "\n") + l;
+  return out;
+}
+
+}  // namespace trajfuse::sim

@@ -1,0 +1,73 @@
+#include "scenario/scenario_overrides.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
+#include "predictor/config_reader.hpp"
+#include "predictor/errors.hpp"
+
+namespace trajfuse::sim {
+
+namespace {
+
+std::vector<std::string> split_path(const std::string& key) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+// yaml-cpp nodes are handles: assigning through a subscript edits the document.
+void apply(YAML::Node root, const ScenarioOverride& o, const std::string& file) {
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    throw InputError("--set " + o.key + "=" + o.value + ": the value is not valid YAML: " + e.msg);
+  }
+  const std::vector<std::string> parts = split_path(o.key);
+  YAML::Node node = root;
+  std::string walked;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    walked += (walked.empty() ? "" : ".") + parts[i];
+    YAML::Node next = node[parts[i]];
+    if (!next || next.IsNull()) {
+      next = YAML::Node(YAML::NodeType::Map);
+      node[parts[i]] = next;
+    } else if (!next.IsMap()) {
+      throw InputError(file + ": --set " + o.key + ": key '" + walked + "' is not a mapping");
+    }
+    node.reset(next);  // rebinds; operator= would overwrite the parent's value
+  }
+  node[parts.back()] = value;
+}
+
+}  // namespace
+
+ScenarioOverride parse_override(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos) throw InputError("--set " + text + ": expected key.path=value");
+  ScenarioOverride o{text.substr(0, eq), text.substr(eq + 1)};
+  for (const auto& part : split_path(o.key)) {
+    if (part.empty()) throw InputError("--set " + text + ": the key path has an empty part");
+  }
+  return o;
+}
+
+Scenario load_scenario_with_overrides(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
+  if (overrides.empty()) return load_scenario(path);
+  YAML::Node root = load_yaml_file(path);
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw InputError(path + ": a scenario must be a mapping of keys to values");
+  for (const auto& o : overrides) apply(root, o, path);
+  const std::string base = std::filesystem::absolute(path).parent_path().string();
+  return scenario_from_node(root, path, base);
+}
+
+}  // namespace trajfuse::sim

@@ -1,0 +1,387 @@
+#include "studies/closed_loop_study.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "eval/eval_config.hpp"
+#include "common/hash.hpp"
+#include "predictor/checkpoint.hpp"
+#include "predictor/context_net.hpp"
+#include "predictor/errors.hpp"
+#include "predictor/json_io.hpp"
+#include "predictor/online_chain.hpp"
+#include "predictor/version.hpp"
+#include "studies/closed_loop_report.hpp"
+#include "studies/closed_loop_study_stats.hpp"
+#include "common/process.hpp"
+#include "scenario/scenario.hpp"
+
+namespace trajfuse::sim {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr const char* kInputsFile = "inputs.json";
+
+bool parse_u64(std::string_view s, std::uint64_t& v) {
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && ec == std::errc() && end == s.data() + s.size();
+}
+
+std::string absolute(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
+
+void must_be_file(const char* flag, const std::string& path) {
+  if (!fs::is_regular_file(path)) throw InputError(std::string(flag) + ": file not found: " + path);
+}
+
+bool needs_baseline(const std::string& v) { return v == "baseline" || v == "fused"; }
+
+// What the runs were made from; a rerun into the same folder must agree on it
+// (scenario hashes compared for the scenarios both name).
+Json study_inputs(const StudyRequest& r, const StudyPlan& p) {
+  Json scen = Json::object();
+  for (std::size_t i = 0; i < p.scenario_names.size(); ++i) scen[p.scenario_names[i]] = sha256_file(p.scenario_files[i]);
+  auto file_hash = [](const std::string& f) { return f.empty() ? Json(nullptr) : Json(sha256_file(f)); };
+  return Json{{"config_hash", p.config_hash},
+              {"baseline_checkpoint_sha256", file_hash(r.baseline_checkpoint)},
+              {"fusion_checkpoint_sha256", file_hash(r.fusion_checkpoint)},
+              {"external_command", r.external_command.empty() ? Json(nullptr) : Json(r.external_command)},
+              {"duration", r.duration ? Json(*r.duration) : Json(nullptr)},
+              {"scenarios_sha256", scen}};
+}
+
+void check_same_inputs(const std::string& dir, const Json& now) {
+  const fs::path f = fs::path(dir) / kInputsFile;
+  if (!fs::is_regular_file(f)) return;
+  nlohmann::json before;
+  try {
+    before = read_json_file(f.string());
+  } catch (const InputError&) {
+    return;  // unreadable: rewritten below
+  }
+  auto differs = [&](const char* key) {
+    return before.contains(key) && !before[key].is_null() && !now[key].is_null() &&
+           before[key].dump() != now[key].dump();
+  };
+  for (const char* key :
+       {"config_hash", "baseline_checkpoint_sha256", "fusion_checkpoint_sha256", "external_command", "duration"}) {
+    const bool duration_changed = std::string(key) == "duration" && before.contains(key) &&
+                                  before[key].dump() != now[key].dump();
+    if (differs(key) || duration_changed) {
+      throw InputError("--out " + dir + ": holds runs made with another " + std::string(key) +
+                       " (see " + f.string() + "); use a new --out folder");
+    }
+  }
+  if (before.contains("scenarios_sha256")) {
+    for (const auto& [name, sha] : now["scenarios_sha256"].items()) {
+      const auto& old = before["scenarios_sha256"];
+      if (old.contains(name) && old[name] != sha.get<std::string>()) {
+        throw InputError("--out " + dir + ": holds runs of another version of scenario '" + name +
+                         "'; use a new --out folder");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint64_t> parse_seed_range(const std::string& text) {
+  std::uint64_t a = 0, b = 0;
+  const auto dots = text.find("..");
+  const bool ok = dots == std::string::npos
+                      ? parse_u64(text, a) && (b = a, true)
+                      : parse_u64(std::string_view(text).substr(0, dots), a) &&
+                            parse_u64(std::string_view(text).substr(dots + 2), b);
+  if (!ok) throw InputError("--seeds: '" + text + "' is not a seed N or a range A..B");
+  if (a > b) throw InputError("--seeds: '" + text + "': the range is empty (A > B)");
+  if (b > 2147483647ULL) throw InputError("--seeds: '" + text + "': seeds go up to 2147483647");
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
+  return seeds;
+}
+
+std::string shell_command(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const auto& a : argv) {
+    if (!out.empty()) out += ' ';
+    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                         "0123456789_-./=,:+@%") == std::string::npos;
+    if (plain) {
+      out += a;
+      continue;
+    }
+    out += '\'';
+    for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += '\'';
+  }
+  return out;
+}
+
+StudyPlan plan_study(const StudyRequest& r) {
+  StudyPlan p;
+  if (r.scenario_files.empty()) throw InputError("--scenario: give at least one scenario file");
+  if (r.variants.empty()) throw InputError("--predictor: give at least one variant");
+  if (r.out_dir.empty()) throw InputError("--out: an output folder is required");
+  if (r.duration && !(*r.duration > 0.0)) throw InputError("--duration: must be > 0 s");
+  if (r.jobs < 1) throw InputError("--jobs: must be at least 1, got " + std::to_string(r.jobs));
+  p.seeds = parse_seed_range(r.seeds);
+
+  for (const auto& f : r.scenario_files) {
+    must_be_file("--scenario", f);
+    const Scenario s = load_scenario(f);  // strict: errors name file:line and key
+    if (std::find(p.scenario_names.begin(), p.scenario_names.end(), s.name) != p.scenario_names.end()) {
+      throw InputError("--scenario: two scenarios are named '" + s.name + "' (" + f +
+                       "); run folders are named after the scenario");
+    }
+    p.scenario_names.push_back(s.name);
+    p.scenario_files.push_back(absolute(f));
+  }
+
+  std::set<std::string> seen;
+  for (const auto& v : r.variants) {
+    parse_online_variant(v);  // InputError naming the valid names
+    if (!seen.insert(v).second) throw InputError("--predictor: '" + v + "' is given twice");
+    p.variants.push_back(v);
+  }
+  const bool any_baseline = std::any_of(p.variants.begin(), p.variants.end(), needs_baseline);
+  const bool any_fused = seen.count("fused") > 0, any_external = seen.count("external") > 0;
+  if (any_baseline && r.baseline_checkpoint.empty()) {
+    throw InputError("--baseline-checkpoint: the variants baseline and fused need the context_net checkpoint "
+                     "(trajfuse train-baseline)");
+  }
+  if (!any_baseline && !r.baseline_checkpoint.empty()) {
+    throw InputError("--baseline-checkpoint: given, but no variant uses it (baseline, fused)");
+  }
+  if (any_fused && r.fusion_checkpoint.empty()) {
+    throw InputError("--fusion-checkpoint: the variant fused needs the fusion checkpoint (trajfuse train-fusion)");
+  }
+  if (!any_fused && !r.fusion_checkpoint.empty()) {
+    throw InputError("--fusion-checkpoint: given, but no variant uses it (fused)");
+  }
+  if (any_external && r.external_command.empty()) {
+    throw InputError("--external: the variant external needs the predictor's command");
+  }
+  if (!any_external && !r.external_command.empty()) {
+    throw InputError("--external: given, but no variant uses it (external)");
+  }
+  // Load the checkpoints once here: a damaged one fails now, not in every child.
+  if (any_baseline) {
+    must_be_file("--baseline-checkpoint", r.baseline_checkpoint);
+    try {
+      load_context_net(r.baseline_checkpoint);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--baseline-checkpoint: ") + e.what());
+    }
+  }
+  if (any_fused) {
+    must_be_file("--fusion-checkpoint", r.fusion_checkpoint);
+    try {
+      load_checkpoint(r.fusion_checkpoint);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--fusion-checkpoint: ") + e.what());
+    }
+  }
+  if (!r.config_file.empty()) must_be_file("--config", r.config_file);
+  p.config = load_closed_loop_config(r.config_file);
+  p.config_hash = sha256_hex(dump_json(closed_loop_config_to_json(p.config)));
+
+  const EvalConfig eval_defaults;
+  p.bootstrap_resamples = r.bootstrap_resamples > 0 ? r.bootstrap_resamples : eval_defaults.bootstrap_resamples;
+  p.bootstrap_seed = r.bootstrap_resamples > 0 ? r.bootstrap_seed : eval_defaults.bootstrap_seed;
+  p.bootstrap_confidence = r.bootstrap_confidence > 0 ? r.bootstrap_confidence : eval_defaults.bootstrap_confidence;
+
+  if (r.executable.empty()) throw RuntimeFailure("closed-loop study: no trajfuse executable to run the runs with");
+  const std::string& exe = r.executable;
+  const fs::path root = fs::absolute(r.out_dir).lexically_normal();
+  for (std::size_t i = 0; i < p.scenario_names.size(); ++i) {
+    for (const auto& v : p.variants) {
+      for (std::uint64_t seed : p.seeds) {
+        PlannedRun run;
+        run.key = {p.scenario_names[i], v, seed};
+        run.scenario_file = p.scenario_files[i];
+        run.dir = (root / "runs" / p.scenario_names[i] / v / ("seed-" + std::to_string(seed))).string();
+        run.log = run.dir + ".log";
+        run.argv = {exe, "closed-loop", "--scenario", run.scenario_file, "--seeds", std::to_string(seed),
+                    "--predictor", v, "--out", run.dir};
+        if (!r.config_file.empty()) run.argv.insert(run.argv.end(), {"--config", absolute(r.config_file)});
+        if (needs_baseline(v)) run.argv.insert(run.argv.end(), {"--baseline-checkpoint", absolute(r.baseline_checkpoint)});
+        if (v == "fused") run.argv.insert(run.argv.end(), {"--fusion-checkpoint", absolute(r.fusion_checkpoint)});
+        if (v == "external") run.argv.insert(run.argv.end(), {"--external", r.external_command});
+        if (!r.cache_dir.empty()) run.argv.insert(run.argv.end(), {"--cache-dir", absolute(r.cache_dir)});
+        if (r.duration) run.argv.insert(run.argv.end(), {"--duration", format_double(*r.duration)});
+        p.runs.push_back(std::move(run));
+      }
+    }
+  }
+  return p;
+}
+
+bool is_single_run(const StudyPlan& plan) { return plan.runs.size() == 1; }
+
+StudyOutcome run_study(const StudyRequest& request, const StudyPlan& plan) {
+  const auto t0 = Clock::now();
+  StudyOutcome out;
+  out.planned = static_cast<int>(plan.runs.size());
+  const fs::path root = fs::absolute(request.out_dir).lexically_normal();
+  std::error_code ec;
+  fs::create_directories(root, ec);
+  if (!fs::is_directory(root)) throw InputError("--out " + request.out_dir + ": cannot create the folder: " + ec.message());
+  const Json inputs = study_inputs(request, plan);
+  check_same_inputs(root.string(), inputs);
+  // The study is changing: its old manifest must not vouch for it meanwhile.
+  fs::remove(root / "manifest.json", ec);
+  write_text_file_atomic((root / kInputsFile).string(), inputs.dump(2) + "\n");
+
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    if (run_is_complete(plan.runs[i].dir, plan.runs[i].key)) {
+      ++out.reused;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  if (request.progress && out.reused > 0) {
+    request.progress(std::to_string(out.reused) + " of " + std::to_string(out.planned) +
+                     " runs already finished, kept");
+  }
+
+  // N workers take the next run; each run is a child process writing its own folder.
+  std::vector<double> seconds(plan.runs.size(), 0.0);
+  std::vector<std::string> failure(plan.runs.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex mu;
+  std::size_t done = 0;
+  auto worker = [&] {
+    for (std::size_t k = next++; k < todo.size(); k = next++) {
+      const PlannedRun& run = plan.runs[todo[k]];
+      const auto start = Clock::now();
+      std::string why;
+      try {
+        std::error_code e;
+        fs::remove_all(run.dir, e);  // half-written: redo from scratch
+        fs::create_directories(fs::path(run.dir).parent_path(), e);
+        const int rc = run_process(run.argv, run.log);
+        if (rc != 0) {
+          why = "exit " + std::to_string(rc) + ": " + last_error_line(run.log);
+        } else if (!run_is_complete(run.dir, run.key)) {
+          why = "exit 0 but no complete manifest.json";
+        }
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+      const double secs = std::chrono::duration<double>(Clock::now() - start).count();
+      std::lock_guard<std::mutex> lock(mu);
+      seconds[todo[k]] = secs;
+      ++done;
+      if (!why.empty()) {
+        failure[todo[k]] = "run " + run_label(run.key) + " failed (" + why + "); log " + run.log +
+                           "; rerun: " + shell_command(run.argv);
+      }
+      if (request.progress) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " (%.1f s)", secs);
+        request.progress("[" + std::to_string(done) + "/" + std::to_string(todo.size()) + "] " + run_label(run.key) +
+                         (why.empty() ? " finished" : " FAILED") + buf);
+      }
+    }
+  };
+  const std::size_t n_workers = std::min<std::size_t>(static_cast<std::size_t>(request.jobs), todo.size());
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < n_workers; ++w) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  out.ran = static_cast<int>(todo.size());
+
+  // Aggregate every finished run; anything else is named and left out.
+  std::vector<RunRecord> records;
+  std::vector<bool> complete(plan.runs.size(), false);
+  std::string sumo_version;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const PlannedRun& run = plan.runs[i];
+    if (!failure[i].empty()) continue;
+    try {
+      records.push_back(read_run_folder(run.dir));
+      complete[i] = true;
+      if (sumo_version.empty()) {
+        const auto m = read_json_file(run.dir + "/manifest.json");
+        if (m.contains("sumo_version") && m["sumo_version"].is_string()) sumo_version = m["sumo_version"];
+      }
+    } catch (const InputError& e) {
+      failure[i] = "run " + run_label(run.key) + " left unreadable output (" + e.what() +
+                   "); rerun: " + shell_command(run.argv);
+    }
+  }
+  for (const auto& f : failure) {
+    if (!f.empty()) out.failures.push_back(f);
+  }
+  out.failed = static_cast<int>(out.failures.size());
+
+  StudyScoring scoring;
+  scoring.tick = plan.config.tick;
+  scoring.warnings = plan.config.warnings;
+  scoring.bootstrap_resamples = plan.bootstrap_resamples;
+  scoring.bootstrap_seed = plan.bootstrap_seed;
+  scoring.bootstrap_confidence = plan.bootstrap_confidence;
+  const StudyAggregate agg = aggregate_study(records, plan.scenario_names, plan.variants, plan.seeds, scoring);
+  const std::string provenance = std::string("trajfuse ") + kVersion + " (commit " + kGitCommit + ", " + kBuildType +
+                                 " build), closed-loop config sha256 " + plan.config_hash.substr(0, 16) +
+                                 "..., bootstrap over seeds: " + std::to_string(plan.bootstrap_resamples) +
+                                 " resamples, seed " + std::to_string(plan.bootstrap_seed);
+  out.written = write_closed_loop_report(root.string(), agg, records, provenance);
+
+  Json timing;
+  timing["format"] = "trajfuse.timing/1";
+  timing["wall_seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  timing["jobs"] = request.jobs;
+  Json per_run = Json::object();
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    if (seconds[i] > 0) per_run[run_label(plan.runs[i].key)] = seconds[i];
+  }
+  timing["run_seconds"] = per_run;
+  write_text_file_atomic((root / "timing.json").string(), timing.dump(2) + "\n");
+  out.written.push_back("timing.json");
+  out.written.push_back(kInputsFile);
+
+  Json m;
+  m["format"] = kClosedLoopStudyManifestFormat;
+  Json scen = Json::array();
+  for (std::size_t i = 0; i < plan.scenario_names.size(); ++i) {
+    scen.push_back({{"name", plan.scenario_names[i]}, {"file", plan.scenario_files[i]},
+                    {"sha256", inputs["scenarios_sha256"][plan.scenario_names[i]]}});
+  }
+  m["scenarios"] = scen;
+  m["seeds"] = plan.seeds;
+  m["variants"] = plan.variants;
+  m["inputs"] = inputs;
+  m["provenance"] = {{"trajfuse_version", kVersion},
+                     {"git_commit", kGitCommit},
+                     {"build_type", kBuildType},
+                     {"config_hash", plan.config_hash},
+                     {"config_file", request.config_file.empty() ? std::string() : absolute(request.config_file)}};
+  m["sumo_version"] = sumo_version;
+  m["bootstrap"] = {{"resamples", plan.bootstrap_resamples},
+                    {"seed", plan.bootstrap_seed},
+                    {"confidence", plan.bootstrap_confidence}};
+  Json runs = Json::array();
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    runs.push_back({{"run", run_label(plan.runs[i].key)},
+                    {"path", fs::relative(plan.runs[i].dir, root).string()},
+                    {"complete", static_cast<bool>(complete[i])}});
+  }
+  m["runs"] = runs;
+  m["failed_runs"] = agg.failed_runs;
+  m["files"] = out.written;
+  write_text_file_atomic((root / "manifest.json").string(), m.dump(2) + "\n");
+  out.written.push_back("manifest.json");
+  return out;
+}
+
+}  // namespace trajfuse::sim

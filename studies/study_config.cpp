@@ -1,0 +1,186 @@
+#include "studies/study_config.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "predictor/config_reader.hpp"
+#include "predictor/errors.hpp"
+#include "predictor/json_io.hpp"
+
+namespace trajfuse::sim {
+
+namespace {
+
+void read_seeds(YamlMap& m, const std::string& key, std::vector<std::int64_t>& out) {
+  if (!m.has(key)) return;
+  std::vector<int> v;
+  m.read(key, v);
+  out.assign(v.begin(), v.end());
+}
+
+StudyConfig from_node(const YAML::Node& node, const std::string& name, const std::string& key_path) {
+  StudyConfig c;
+  YamlMap root(node, name, key_path);
+  std::string format;
+  root.read("format", format);
+  if (!format.empty() && format != kStudyConfigFormat) {
+    root.fail("format", "is '" + format + "', expected '" + kStudyConfigFormat + "'");
+  }
+  root.read("families", c.families);
+  root.read("scenarios_dir", c.scenarios_dir);
+  YamlMap seeds = root.child("seeds");
+  read_seeds(seeds, "train", c.seeds.train);
+  read_seeds(seeds, "heldout", c.seeds.heldout);
+  read_seeds(seeds, "eval", c.seeds.eval);
+  seeds.finish();
+  root.read("duration", c.duration);
+  root.read("jobs", c.jobs);
+  root.read("job_timeout", c.job_timeout);
+
+  YamlMap baseline = root.child("baseline");
+  baseline.read("config", c.baseline_config);
+  baseline.read("epochs", c.baseline_epochs);
+  baseline.finish();
+  YamlMap fusion = root.child("fusion");
+  fusion.read("config", c.fusion_config);
+  fusion.read("epochs", c.fusion_epochs);
+  fusion.finish();
+  YamlMap eval = root.child("evaluation");
+  eval.read("config", c.eval_config);
+  eval.finish();
+
+  YamlMap cl = root.child("closed_loop");
+  cl.read("enabled", c.closed_loop.enabled);
+  cl.read("scenarios", c.closed_loop.scenarios);
+  YamlMap cl_seeds = cl.child("seeds");
+  int from = static_cast<int>(c.closed_loop.seed_from), to = static_cast<int>(c.closed_loop.seed_to);
+  cl_seeds.read("from", from);
+  cl_seeds.read("to", to);
+  cl_seeds.finish();
+  c.closed_loop.seed_from = from;
+  c.closed_loop.seed_to = to;
+  cl.read("predictors", c.closed_loop.predictors);
+  cl.read("config", c.closed_loop.config);
+  cl.finish();
+
+  YamlMap quick = root.child("quick");
+  quick.read("duration", c.quick.duration);
+  quick.read("baseline_epochs", c.quick.baseline_epochs);
+  quick.read("fusion_epochs", c.quick.fusion_epochs);
+  int qs = static_cast<int>(c.quick.closed_loop_seeds);
+  quick.read("closed_loop_seeds", qs);
+  c.quick.closed_loop_seeds = qs;
+  quick.finish();
+  root.finish();
+  c.validate(name);
+  return c;
+}
+
+}  // namespace
+
+void StudyConfig::validate(const std::string& where) const {
+  auto bad = [&](const std::string& key, const std::string& what) {
+    throw InputError(where + ": key '" + key + "' " + what);
+  };
+  if (families.empty()) bad("families", "must name at least one scenario family");
+  if (std::set<std::string>(families.begin(), families.end()).size() != families.size()) {
+    bad("families", "names a family twice");
+  }
+  const std::pair<const char*, const std::vector<std::int64_t>*> splits[] = {
+      {"seeds.train", &seeds.train}, {"seeds.heldout", &seeds.heldout}, {"seeds.eval", &seeds.eval}};
+  std::set<std::int64_t> all;
+  std::size_t total = 0;
+  for (const auto& [key, list] : splits) {
+    if (list->empty()) bad(key, "must list at least one seed");
+    for (auto s : *list) {
+      if (s < 0) bad(key, "holds a negative seed");
+    }
+    all.insert(list->begin(), list->end());
+    total += list->size();
+  }
+  // The paper's protocol: no seed serves two of training, selection, evaluation.
+  if (all.size() != total) bad("seeds", "train, heldout and eval seeds must be disjoint and distinct");
+  if (!(duration > 0)) bad("duration", "must be positive");
+  if (jobs < 1) bad("jobs", "must be at least 1");
+  if (!(job_timeout > 0)) bad("job_timeout", "must be positive");
+  if (baseline_epochs < 0) bad("baseline.epochs", "must be >= 0 (0 = the baseline config's)");
+  if (fusion_epochs < 0) bad("fusion.epochs", "must be >= 0 (0 = the fusion config's)");
+  if (closed_loop.enabled) {
+    if (closed_loop.scenarios.empty()) bad("closed_loop.scenarios", "must name at least one scenario");
+    if (closed_loop.predictors.empty()) bad("closed_loop.predictors", "must name at least one variant");
+    if (closed_loop.seed_from < 0 || closed_loop.seed_to < closed_loop.seed_from) {
+      bad("closed_loop.seeds", "must satisfy 0 <= from <= to");
+    }
+  }
+  if (!(quick.duration > 0)) bad("quick.duration", "must be positive");
+  if (quick.baseline_epochs < 1) bad("quick.baseline_epochs", "must be at least 1");
+  if (quick.fusion_epochs < 1) bad("quick.fusion_epochs", "must be at least 1");
+  if (quick.closed_loop_seeds < 1) bad("quick.closed_loop_seeds", "must be at least 1");
+}
+
+std::string StudyConfig::resolve(const std::string& relative) const {
+  namespace fs = std::filesystem;
+  if (fs::path(relative).is_absolute()) return relative;
+  const fs::path base = file.empty() ? fs::path("configs") : fs::path(file).parent_path();
+  return (base / relative).lexically_normal().string();
+}
+
+StudyConfig StudyConfig::quick_variant() const {
+  StudyConfig q = *this;
+  q.duration = quick.duration;
+  q.baseline_epochs = quick.baseline_epochs;
+  q.fusion_epochs = quick.fusion_epochs;
+  q.closed_loop.seed_to = std::min(closed_loop.seed_to, closed_loop.seed_from + quick.closed_loop_seeds - 1);
+  return q;
+}
+
+StudyConfig study_config_from_node(const YAML::Node& node, const std::string& name, const std::string& key_path) {
+  StudyConfig c = from_node(node, name, key_path);
+  c.file = name;
+  return c;
+}
+
+StudyConfig study_config_from_yaml(const std::string& text, const std::string& name) {
+  StudyConfig c = from_node(load_yaml_text(text, name), name, "");
+  c.file = name;
+  c.text = text;
+  return c;
+}
+
+StudyConfig load_study_config(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the run config");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return study_config_from_yaml(ss.str(), path);
+}
+
+std::string study_config_json(const StudyConfig& c) {
+  nlohmann::ordered_json j;
+  j["format"] = kStudyConfigFormat;
+  j["families"] = c.families;
+  j["scenarios_dir"] = c.scenarios_dir;
+  j["seeds"] = {{"train", c.seeds.train}, {"heldout", c.seeds.heldout}, {"eval", c.seeds.eval}};
+  j["duration"] = c.duration;
+  j["jobs"] = c.jobs;
+  j["job_timeout"] = c.job_timeout;
+  j["baseline"] = {{"config", c.baseline_config}, {"epochs", c.baseline_epochs}};
+  j["fusion"] = {{"config", c.fusion_config}, {"epochs", c.fusion_epochs}};
+  j["evaluation"] = {{"config", c.eval_config}};
+  j["closed_loop"] = {{"enabled", c.closed_loop.enabled},
+                      {"scenarios", c.closed_loop.scenarios},
+                      {"seeds", {{"from", c.closed_loop.seed_from}, {"to", c.closed_loop.seed_to}}},
+                      {"predictors", c.closed_loop.predictors},
+                      {"config", c.closed_loop.config}};
+  j["quick"] = {{"duration", c.quick.duration},
+                {"baseline_epochs", c.quick.baseline_epochs},
+                {"fusion_epochs", c.quick.fusion_epochs},
+                {"closed_loop_seeds", c.quick.closed_loop_seeds}};
+  return dump_json(j);
+}
+
+}  // namespace trajfuse::sim

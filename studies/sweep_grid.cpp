@@ -1,0 +1,374 @@
+#include "studies/sweep_grid.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "predictor/config_reader.hpp"
+#include "predictor/errors.hpp"
+#include "predictor/json_io.hpp"
+#include "scenario/scenario.hpp"
+
+namespace trajfuse::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string line_of(const YAML::Node& n) {
+  return n.Mark().line >= 0 ? ":" + std::to_string(n.Mark().line + 1) : "";
+}
+
+// A grid value as text: a scalar as written, anything else in YAML flow style.
+std::string value_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.as<std::string>();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+bool is_name(const std::string& s) {
+  if (s.empty()) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+// Characters an id (and so a folder name) may carry; others become '_'.
+std::string id_part(const std::string& s) {
+  std::string out = s;
+  for (char& c : out) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '+')) c = '_';
+  }
+  return out;
+}
+
+std::int64_t parse_seed(const YAML::Node& n, const std::string& where) {
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+    const long long v = n.as<long long>();
+    if (v < 0 || v > 2147483647LL) throw YAML::Exception(n.Mark(), "");
+    return v;
+  } catch (const YAML::Exception&) {
+    throw InputError(where + line_of(n) + ": a seed must be a whole number from 0 to 2147483647");
+  }
+}
+
+std::vector<std::int64_t> read_seeds(YamlMap& root) {
+  std::vector<std::int64_t> seeds;
+  if (!root.has("seeds")) root.fail("seeds", "is required (a list, or \"FIRST..LAST\")");
+  const YAML::Node n = root.raw("seeds");
+  const std::string where = root.file();
+  if (n.IsScalar()) {
+    const std::string text = n.as<std::string>();
+    const std::size_t dots = text.find("..");
+    if (dots == std::string::npos) {
+      seeds.push_back(parse_seed(n, where));
+    } else {
+      const std::int64_t a = parse_seed(YAML::Node(text.substr(0, dots)), where + line_of(n));
+      const std::int64_t b = parse_seed(YAML::Node(text.substr(dots + 2)), where + line_of(n));
+      if (b < a) root.fail("seeds", "range '" + text + "' ends before it starts");
+      for (std::int64_t s = a; s <= b; ++s) seeds.push_back(s);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) seeds.push_back(parse_seed(e, where));
+  } else {
+    root.fail("seeds", "must be a list of whole numbers or \"FIRST..LAST\"");
+  }
+  if (seeds.empty()) root.fail("seeds", "must not be empty");
+  std::set<std::int64_t> unique(seeds.begin(), seeds.end());
+  if (unique.size() != seeds.size()) root.fail("seeds", "lists a seed twice");
+  return seeds;
+}
+
+// A mapping of scalar keys, in document order.
+template <typename F>
+void for_each_entry(YamlMap& m, const std::string& key, F f) {
+  if (!m.has(key)) return;
+  const YAML::Node n = m.raw(key);
+  if (n.IsNull()) return;
+  if (!n.IsMap()) m.fail(key, "must be a mapping");
+  for (const auto& kv : n) f(kv.first.as<std::string>(), kv.second, kv.first);
+}
+
+std::vector<Assignment> read_assignments(YamlMap& root, const std::string& key) {
+  std::vector<Assignment> out;
+  if (!root.has(key)) return out;
+  const YAML::Node n = root.raw(key);
+  if (n.IsNull()) return out;
+  if (!n.IsSequence()) root.fail(key, "must be a list of mappings");
+  for (const auto& e : n) {
+    if (!e.IsMap() || e.size() == 0) {
+      throw InputError(root.file() + line_of(e) + ": each entry of '" + key + "' must be a non-empty mapping");
+    }
+    Assignment a;
+    for (const auto& kv : e) a.emplace_back(kv.first.as<std::string>(), value_text(kv.second));
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+void read_summary(YamlMap& root, SweepConfig& c) {
+  for_each_entry(root, "summary", [&](const std::string& label, const YAML::Node& v, const YAML::Node& k) {
+    if (!v.IsScalar()) throw InputError(root.file() + line_of(k) + ": summary." + label + " must be a path string");
+    SweepField f;
+    f.label = label;
+    const std::string text = v.as<std::string>();
+    const std::size_t colon = text.find(':');
+    if (colon == std::string::npos) {
+      f.path = text;
+    } else {
+      f.file = text.substr(0, colon);
+      f.path = text.substr(colon + 1);
+    }
+    if (f.path.empty() || f.file.empty() || f.file.find('/') != std::string::npos) {
+      throw InputError(root.file() + line_of(k) + ": summary." + label +
+                       " must be 'key.path' or 'file.json:key.path' (a file in the job's folder)");
+    }
+    c.summary.push_back(std::move(f));
+  });
+}
+
+bool has_key(const Assignment& a, const std::string& key) {
+  return std::any_of(a.begin(), a.end(), [&](const auto& kv) { return kv.first == key; });
+}
+
+SweepJob make_job(const SweepConfig& c, const std::string& scenario, Assignment params, std::int64_t seed,
+                  const std::string& variant) {
+  SweepJob j;
+  j.scenario = scenario;
+  for (const auto& [name, file] : c.scenarios) {
+    if (name == scenario) j.scenario_file = file;
+  }
+  std::sort(params.begin(), params.end());
+  j.params = std::move(params);
+  j.seed = seed;
+  j.variant = variant;
+  j.id = scenario;
+  for (const auto& [k, v] : j.params) j.id += "/" + k + "=" + id_part(v);
+  j.id += "/seed-" + std::to_string(seed);
+  if (!variant.empty()) j.id += "/" + variant;
+  return j;
+}
+
+bool matches(const SweepJob& j, const Assignment& pattern) {
+  for (const auto& [k, v] : pattern) {
+    if (k == "scenario") {
+      if (j.scenario != v) return false;
+    } else if (k == "seed") {
+      if (std::to_string(j.seed) != v) return false;
+    } else if (k == "variant") {
+      if (j.variant != v) return false;
+    } else {
+      const auto it = std::find_if(j.params.begin(), j.params.end(), [&](const auto& kv) { return kv.first == k; });
+      if (it == j.params.end() || it->second != v) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& name, const std::string& base_dir) {
+  const YAML::Node doc = load_yaml_text(text, name);
+  YamlMap root(doc, name, "");
+  SweepConfig c;
+  c.file = name;
+  c.text = text;
+  std::string format = kSweepConfigFormat;
+  root.read("format", format);
+  if (format != kSweepConfigFormat) root.fail("format", std::string("must be ") + kSweepConfigFormat);
+  root.read("name", c.name);
+  if (!is_name(c.name)) root.fail("name", "is required: letters, digits, '_', '-', '.'");
+  root.read("command", c.command);
+  if (c.command != "simulate" && c.command != "closed-loop") root.fail("command", "must be simulate or closed-loop");
+
+  if (!root.has("scenarios")) root.fail("scenarios", "is required (name: scenario file)");
+  for_each_entry(root, "scenarios", [&](const std::string& n, const YAML::Node& v, const YAML::Node& k) {
+    if (!is_name(n)) throw InputError(name + line_of(k) + ": scenario name '" + n + "' may hold letters, digits, '_', '-', '.'");
+    if (!v.IsScalar()) throw InputError(name + line_of(k) + ": scenarios." + n + " must be a file path");
+    const std::string file = fs::weakly_canonical(resolve_path(base_dir, v.as<std::string>())).string();
+    if (!fs::is_regular_file(file)) throw InputError(name + line_of(v) + ": scenarios." + n + ": file not found: " + file);
+    c.scenarios.emplace_back(n, file);
+  });
+  if (c.scenarios.empty()) root.fail("scenarios", "must name at least one scenario");
+
+  for_each_entry(root, "parameters", [&](const std::string& key, const YAML::Node& v, const YAML::Node& k) {
+    if (key == "scenario" || key == "seed" || key == "variant" || key.empty()) {
+      throw InputError(name + line_of(k) + ": '" + key + "' cannot be a parameter name");
+    }
+    if (!v.IsSequence() || v.size() == 0) {
+      throw InputError(name + line_of(k) + ": parameters." + key + " must be a non-empty list of values");
+    }
+    std::vector<std::string> values;
+    for (const auto& e : v) values.push_back(value_text(e));
+    std::set<std::string> unique(values.begin(), values.end());
+    if (unique.size() != values.size()) throw InputError(name + line_of(k) + ": parameters." + key + " lists a value twice");
+    c.parameters.emplace_back(key, std::move(values));
+  });
+  c.seeds = read_seeds(root);
+  root.read("variants", c.variants);
+  for (const auto& v : c.variants) {
+    if (!is_name(v)) root.fail("variants", "entry '" + v + "' may hold letters, digits, '_', '-', '.'");
+  }
+  if (c.command == "closed-loop" && c.variants.empty()) root.fail("variants", "is required for command closed-loop");
+  if (c.command == "simulate" && !c.variants.empty()) root.fail("variants", "applies to command closed-loop only");
+  // closed-loop takes no scenario overrides (--set) yet: fail here, not in every job.
+  if (c.command == "closed-loop" && !c.parameters.empty()) root.fail("parameters", "apply to command simulate only");
+  c.include = read_assignments(root, "include");
+  c.exclude = read_assignments(root, "exclude");
+  root.read("args", c.args);
+  {
+    YamlMap j = root.child("job");
+    j.read("timeout", c.job.timeout);
+    j.read("retries", c.job.retries);
+    j.finish();
+    if (c.job.timeout <= 0) j.fail("timeout", "must be positive (seconds)");
+    if (c.job.retries < 0) j.fail("retries", "must be 0 or more");
+  }
+  read_summary(root, c);
+  {
+    YamlMap s = root.child("slurm");
+    s.read("shards", c.slurm.shards);
+    s.read("cpus_per_task", c.slurm.cpus_per_task);
+    s.read("mem", c.slurm.mem);
+    s.read("time", c.slurm.time);
+    s.read("partition", c.slurm.partition);
+    s.read("account", c.slurm.account);
+    s.read("merge_mem", c.slurm.merge_mem);
+    s.read("merge_time", c.slurm.merge_time);
+    s.finish();
+    if (c.slurm.shards < 1) s.fail("shards", "must be at least 1");
+    if (c.slurm.cpus_per_task < 1) s.fail("cpus_per_task", "must be at least 1");
+  }
+  root.finish();
+
+  // Include and exclude may only name axes the grid has (a typo would
+  // otherwise silently match nothing).
+  std::set<std::string> axes = {"scenario", "seed"};
+  if (c.command == "closed-loop") axes.insert("variant");
+  for (const auto& [k, v] : c.parameters) axes.insert(k);
+  for (const auto& e : c.exclude) {
+    for (const auto& [k, v] : e) {
+      if (!axes.count(k)) throw InputError(name + ": exclude names '" + k + "', which is not an axis of the grid");
+    }
+  }
+  std::set<std::string> scenario_names;
+  for (const auto& [n, f] : c.scenarios) scenario_names.insert(n);
+  for (const auto& e : c.include) {
+    if (!has_key(e, "scenario") || !has_key(e, "seed")) throw InputError(name + ": each include entry needs scenario and seed");
+    if (c.command == "closed-loop" && !has_key(e, "variant")) throw InputError(name + ": each include entry needs a variant");
+    if (c.command == "simulate" && has_key(e, "variant")) throw InputError(name + ": include: variant applies to closed-loop only");
+    for (const auto& [k, v] : e) {
+      if (k == "scenario" && !scenario_names.count(v)) throw InputError(name + ": include names unknown scenario '" + v + "'");
+      if (k == "seed") parse_seed(YAML::Node(v), name + ": include seed");
+      if (k == "variant" && !is_name(v)) throw InputError(name + ": include variant '" + v + "' is not a name");
+      if (c.command == "closed-loop" && k != "scenario" && k != "seed" && k != "variant") {
+        throw InputError(name + ": include: '" + k + "': parameters apply to command simulate only");
+      }
+    }
+  }
+  return c;
+}
+
+SweepConfig load_sweep_config(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw InputError(path + ": sweep config not found");
+  const std::string base = fs::absolute(path).parent_path().string();
+  return sweep_config_from_yaml(read_text_file(path), path, base);
+}
+
+std::vector<SweepJob> expand_grid(const SweepConfig& c) {
+  std::vector<Assignment> combos = {{}};
+  for (const auto& [key, values] : c.parameters) {
+    std::vector<Assignment> next;
+    for (const auto& combo : combos) {
+      for (const auto& v : values) {
+        Assignment a = combo;
+        a.emplace_back(key, v);
+        next.push_back(std::move(a));
+      }
+    }
+    combos = std::move(next);
+  }
+  const std::vector<std::string> variants = c.variants.empty() ? std::vector<std::string>{""} : c.variants;
+
+  std::vector<SweepJob> jobs;
+  for (const auto& [scenario, file] : c.scenarios) {
+    for (const auto& combo : combos) {
+      for (const std::int64_t seed : c.seeds) {
+        for (const auto& variant : variants) {
+          SweepJob j = make_job(c, scenario, combo, seed, variant);
+          const bool excluded = std::any_of(c.exclude.begin(), c.exclude.end(), [&](const auto& e) { return matches(j, e); });
+          if (!excluded) jobs.push_back(std::move(j));
+        }
+      }
+    }
+  }
+  for (const auto& e : c.include) {
+    std::string scenario, variant;
+    std::int64_t seed = 0;
+    Assignment params;
+    for (const auto& [k, v] : e) {
+      if (k == "scenario") {
+        scenario = v;
+      } else if (k == "seed") {
+        seed = std::stoll(v);
+      } else if (k == "variant") {
+        variant = v;
+      } else {
+        params.emplace_back(k, v);
+      }
+    }
+    jobs.push_back(make_job(c, scenario, std::move(params), seed, variant));
+  }
+
+  std::sort(jobs.begin(), jobs.end(), [](const SweepJob& a, const SweepJob& b) { return a.id < b.id; });
+  std::vector<SweepJob> unique;
+  for (auto& j : jobs) {
+    if (!unique.empty() && unique.back().id == j.id) {
+      // An include that repeats a grid job is the same job; two different
+      // jobs whose values only differ in characters an id cannot carry are not.
+      if (unique.back().params != j.params) throw InputError(c.file + ": two different jobs get the id '" + j.id + "'");
+      continue;
+    }
+    unique.push_back(std::move(j));
+  }
+  return unique;
+}
+
+std::vector<std::string> job_arguments(const SweepConfig& c, const SweepJob& j, const std::string& out_dir) {
+  std::vector<std::string> a;
+  if (c.command == "simulate") {
+    a = {"simulate", "--scenario", j.scenario_file, "--seed", std::to_string(j.seed)};
+  } else {
+    a = {"closed-loop", "--scenario", j.scenario_file, "--seeds",
+         std::to_string(j.seed) + ".." + std::to_string(j.seed), "--predictor", j.variant};
+  }
+  for (const auto& [k, v] : j.params) {
+    a.push_back("--set");
+    a.push_back(k + "=" + v);
+  }
+  a.insert(a.end(), c.args.begin(), c.args.end());
+  a.push_back("--out");
+  a.push_back(out_dir);
+  return a;
+}
+
+std::string job_dir(const std::string& sweep_out, const SweepJob& job) {
+  return (fs::path(sweep_out) / "jobs" / job.id).string();
+}
+
+std::string shell_quote(const std::string& w) {
+  const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("_-./=:,+@%").find(ch) != std::string_view::npos;
+  });
+  if (plain) return w;
+  std::string out = "'";
+  for (char ch : w) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+}  // namespace trajfuse::sim
