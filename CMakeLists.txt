@@ -51,6 +51,7 @@ configure_file(predictor/version.hpp.in ${CMAKE_BINARY_DIR}/generated/predictor/
 
 # One folder and one library per subsystem; dependencies point one way
 # (docs/architecture.md). Only sim/ and the SUMO half of closedloop/ link libsumo.
+include(cmake/precompiled_headers.cmake)
 include(cmake/trajfuse_library.cmake)
 add_subdirectory(predictor)
 add_subdirectory(common)

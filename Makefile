@@ -11,8 +11,11 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 deps:
 	bash scripts/install-deps.sh
 
+# Ninja where the build folder is new (it schedules 2 cores better than make's
+# recursive Makefiles); an existing folder keeps the generator it was made with.
 configure: deps
-	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+	@if [ -f $(BUILD)/CMakeCache.txt ]; then cmake -S . -B $(BUILD) $(CMAKE_FLAGS); \
+	else cmake -S . -B $(BUILD) -G Ninja $(CMAKE_FLAGS); fi
 
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)

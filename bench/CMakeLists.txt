@@ -12,4 +12,13 @@ foreach(src ${TRAJFUSE_BENCH_SOURCES})
   endif()
   target_compile_definitions(${name} PRIVATE TRAJFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRAJFUSE_CLI="$<TARGET_FILE:trajfuse>")
+  # One file each: the programs share one precompiled header instead of one each.
+  if(TRAJFUSE_PCH)
+    if(NOT TRAJFUSE_BENCH_PCH)
+      set(TRAJFUSE_BENCH_PCH ${name})
+      trajfuse_precompile(${name} <benchmark/benchmark.h>)
+    else()
+      target_precompile_headers(${name} REUSE_FROM ${TRAJFUSE_BENCH_PCH})
+    endif()
+  endif()
 endforeach()

@@ -10,6 +10,7 @@ target_link_libraries(trajfuse_predictor
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE trajfuse_warnings)
 set_target_properties(trajfuse_predictor PROPERTIES POSITION_INDEPENDENT_CODE ON)
+trajfuse_precompile(trajfuse_predictor)
 
 # Installed as trajfuse::predictor (package config: top-level CMakeLists.txt).
 # Headers keep the repository layout, so `#include "predictor/..."` works the same.

@@ -9,6 +9,7 @@ file(GLOB TRAJFUSE_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 pybind11_add_module(trajfuse_python MODULE NO_EXTRAS ${TRAJFUSE_PYTHON_SOURCES})
 target_include_directories(trajfuse_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(trajfuse_python PRIVATE trajfuse_predictor trajfuse_warnings)
+trajfuse_precompile(trajfuse_python <pybind11/pybind11.h> <pybind11/numpy.h>)
 set_target_properties(trajfuse_python PROPERTIES
   OUTPUT_NAME trajfuse
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   # toolchain
-  g++ make cmake git
+  g++ make cmake git ninja-build
   # libraries (architecture.md, "Dependencies")
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev

@@ -17,6 +17,7 @@ function(trajfuse_test_suite name)
   endif()
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  trajfuse_precompile(${name} <gtest/gtest.h>)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
     yaml-cpp trajfuse_warnings)
   target_compile_definitions(${name} PRIVATE
