@@ -10,6 +10,7 @@
 #include "eval/metrics.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/mode_candidates.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
@@ -33,7 +34,7 @@ std::vector<std::size_t> align_records(const SampleSet& samples, const InputFile
   for (std::size_t i = 0; i < ids.size(); ++i) {
     auto [it, fresh] = by_id.emplace(ids[i], i);
     if (!fresh) {
-      throw InputError(file.where(i) + ": duplicate id '" + ids[i] + "' (first at " +
+      throw InputError(file.where(i) + ": duplicate id " + shown_id(ids[i]) + " (first at " +
                        file.where(it->second) + ")");
     }
   }
@@ -44,12 +45,12 @@ std::vector<std::size_t> align_records(const SampleSet& samples, const InputFile
     const std::string& id = samples.records[i].id;
     auto [first, fresh] = sample_index.emplace(id, i);
     if (!fresh) {
-      throw InputError(samples.file.where(i) + ": duplicate sample id '" + id + "' (first at " +
+      throw InputError(samples.file.where(i) + ": duplicate sample id " + shown_id(id) + " (first at " +
                        samples.file.where(first->second) + ")");
     }
     auto it = by_id.find(id);
     if (it == by_id.end()) {
-      throw InputError(file.where(ids.size()) + ": no record for sample '" + id + "' (" +
+      throw InputError(file.where(ids.size()) + ": no record for sample " + shown_id(id) + " (" +
                        samples.file.where(i) + ")");
     }
     out[i] = it->second;
@@ -57,7 +58,7 @@ std::vector<std::size_t> align_records(const SampleSet& samples, const InputFile
   if (ids.size() != samples.records.size()) {
     for (std::size_t i = 0; i < ids.size(); ++i) {
       if (!sample_index.count(ids[i])) {
-        throw InputError(file.where(i) + ": id '" + ids[i] + "' is not in the samples (" +
+        throw InputError(file.where(i) + ": id " + shown_id(ids[i]) + " is not in the samples (" +
                          samples.file.path + ")");
       }
     }

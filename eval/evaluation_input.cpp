@@ -1,10 +1,13 @@
 #include "eval/evaluation_input.hpp"
 
+#include <cmath>
 #include <fstream>
 
 #include "eval/evaluation_json.hpp"
 #include "eval/hash.hpp"
 #include "predictor/errors.hpp"
+#include "predictor/path_guard.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
@@ -25,6 +28,7 @@ namespace {
 // lines is measurably slower.
 template <class OnLine>
 std::string for_each_line(const std::string& path, OnLine on_line) {
+  check_input_file(path, "input");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open for reading");
   Sha256 hash;
@@ -92,6 +96,7 @@ static bool parse_warning_field(JsonCursor& c, const std::string& key, EvalSampl
       return true;
     }
     two_numbers("size");
+    check_size(pair[0], pair[1], "size");
     s.length = pair[0];
     s.width = pair[1];
   } else if (key == "ego_future") {
@@ -101,6 +106,7 @@ static bool parse_warning_field(JsonCursor& c, const std::string& key, EvalSampl
     }
     s.ego_future.emplace();
     c.points("ego_future", *s.ego_future);
+    check_points(*s.ego_future, "ego_future");
   } else if (key == "ego") {
     if (!c.peek_null()) s.ego = c.id_value("ego");
     else c.skip_value();
@@ -110,6 +116,8 @@ static bool parse_warning_field(JsonCursor& c, const std::string& key, EvalSampl
       return true;
     }
     two_numbers("ego_now");
+    check_coordinate(pair[0], "ego_now");
+    check_coordinate(pair[1], "ego_now");
     s.ego_now = Point2(pair[0], pair[1]);
   } else if (key == "ego_heading") {
     if (!c.peek_null()) s.ego_heading = c.number_value("ego_heading");
@@ -163,6 +171,8 @@ EvalSample parse_eval_sample(std::string_view line) {
   if (!has_id) missing("id");
   if (!has_history) missing("history");
   if (!has_future) missing("future");
+  check_points(s.history, "history");
+  check_points(s.future, "future");
   return s;
 }
 
@@ -208,6 +218,14 @@ Prediction parse_prediction(std::string_view line) {
   }
   if (p.probs.size() != p.modes.size()) throw InputError("field 'probs' must have one number per mode");
   for (const auto& m : p.modes) check_same_length(m, p.modes.front(), "modes differ in length");
+  check_probs(p.probs);
+  for (const auto& m : p.modes) {
+    for (Eigen::Index t = 0; t < m.rows(); ++t) {
+      if (std::abs(m(t, 0)) > kMaxCoordinate || std::abs(m(t, 1)) > kMaxCoordinate) {
+        check_coordinate(std::abs(m(t, 0)) > kMaxCoordinate ? m(t, 0) : m(t, 1), "modes");
+      }
+    }
+  }
   return p;
 }
 
@@ -252,9 +270,15 @@ SampleSet read_eval_samples(const std::string& path) {
   SampleSet set;
   set.file.role = "samples";
   set.file.path = path;
+  // One history length, horizon and dt for the whole file: a record of
+  // another shape would be scored against a different question.
+  ShapeCheck shape;
   set.file.sha256 = for_each_line(path, [&](std::string_view text, int line) {
     set.records.push_back(parse_eval_sample(text));
     set.file.lines.push_back(line);
+    shape.history(set.records.back().history.size());
+    shape.future(set.records.back().future.size());
+    shape.dt(set.records.back().dt);
   });
   return set;
 }
@@ -264,9 +288,11 @@ PredictionSet read_prediction_set(const std::string& name, const std::string& pa
   set.name = name;
   set.file.role = name == "baseline" ? "baseline" : "predictions:" + name;
   set.file.path = path;
+  ShapeCheck shape;
   set.file.sha256 = for_each_line(path, [&](std::string_view text, int line) {
     set.records.push_back(parse_prediction(text));
     set.file.lines.push_back(line);
+    shape.prediction(static_cast<std::size_t>(set.records.back().modes.front().rows()));
   });
   return set;
 }

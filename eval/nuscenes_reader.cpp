@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "predictor/errors.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
@@ -220,6 +221,11 @@ NuScenesData read_nuscenes(const std::string& dataroot, const std::string& versi
       if (wanted.find(r.token()) == wanted.end()) return;
       const auto t = r.numbers<3>("translation");
       const auto q = r.numbers<4>("rotation");
+      try {
+        check_track_row(t[0], t[1], std::nullopt, std::nullopt, std::nullopt, std::nullopt);
+      } catch (const InputError& e) {
+        r.fail("translation", e.what());
+      }
       insert_unique(poses, r, NuPose{t[0], t[1], quaternion_yaw(q[0], q[1], q[2], q[3])});
     });
   }
@@ -264,6 +270,12 @@ NuScenesData read_nuscenes(const std::string& dataroot, const std::string& versi
     const auto t = r.numbers<3>("translation");
     const auto size = r.numbers<3>("size");
     const auto q = r.numbers<4>("rotation");
+    try {
+      // The track-row checks of every importer (predictor/validation.hpp).
+      check_track_row(t[0], t[1], std::nullopt, std::nullopt, size[1], size[0]);
+    } catch (const InputError& e) {
+      r.fail("translation/size", e.what());
+    }
     a.x = t[0];
     a.y = t[1];
     a.yaw = quaternion_yaw(q[0], q[1], q[2], q[3]);

@@ -13,6 +13,8 @@
 #include "eval/csv_field.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
@@ -181,6 +183,7 @@ std::optional<std::int64_t> seconds_to_ms(const std::string& text) {
 }
 
 TrackSet read_tracks_csv(const std::string& path) {
+  check_input_file(path, "tracks CSV");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open for reading");
   std::string line;
@@ -230,8 +233,14 @@ TrackSet read_tracks_csv(const std::string& path) {
     p.accel = optional(kAccel);
     p.length = optional(kLength);
     p.width = optional(kWidth);
-    if (p.length && *p.length < 0) bad(kLength, "must be >= 0");
-    if (p.width && *p.width < 0) bad(kWidth, "must be >= 0");
+    try {
+      check_track_row(p.x, p.y, p.heading, p.speed, p.length, p.width);
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+    for (int col : {kSource, kScene, kAgent, kType, kLane, kEdge}) {
+      if (!is_valid_utf8(f[col])) bad(col, "is not valid UTF-8 text");
+    }
     p.lane = f[kLane];
     p.edge = f[kEdge];
 
@@ -247,7 +256,7 @@ TrackSet read_tracks_csv(const std::string& path) {
       tracks.push_back(std::move(track));
     }
     Track& track = tracks[it->second];
-    if (track.type != f[kType]) bad(kType, "changes within the track of agent '" + track.agent + "'");
+    if (track.type != f[kType]) bad(kType, "changes within the track of agent " + shown_id(track.agent));
     track.points.push_back(std::move(p));
   }
 
@@ -255,8 +264,8 @@ TrackSet read_tracks_csv(const std::string& path) {
   for (const auto& track : tracks) {
     for (std::size_t i = 1; i < track.points.size(); ++i) {
       if (track.points[i].t_ms == track.points[i - 1].t_ms) {
-        throw InputError(path + ": agent '" + track.agent + "' in scene '" + track.scene +
-                         "' has two rows at t=" + std::to_string(track.points[i].t_ms) + " ms");
+        throw InputError(path + ": agent " + shown_id(track.agent) + " in scene " + shown_id(track.scene) +
+                         " has two rows at t=" + std::to_string(track.points[i].t_ms) + " ms");
       }
     }
   }

@@ -9,6 +9,7 @@
 namespace trajfuse {
 
 namespace {
+constexpr double kMaxCheckpointMagnitude = 1e12;
 constexpr std::string_view kChecksumMember = ",\"checksum\":\"";
 }  // namespace
 
@@ -54,6 +55,9 @@ double JsonFieldReader::as_number(const Json& v, const std::string& path) const 
   if (!v.is_number()) fail(path, "must be a number");
   const double x = v.get<double>();
   if (!std::isfinite(x)) fail(path, "must be finite");
+  // A finite but huge weight or statistic (1e300) overflows in the first
+  // forward pass and surfaces far away as "non-finite number": refuse it here.
+  if (std::abs(x) > kMaxCheckpointMagnitude) fail(path, "is beyond the bound of 1e12 (a damaged checkpoint)");
   return x;
 }
 

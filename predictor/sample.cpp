@@ -4,6 +4,7 @@
 
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
@@ -33,6 +34,7 @@ void size_from_json(const nlohmann::json& j, double& length, double& width) {
   if (!j.is_array() || j.size() != 2) throw InputError("field 'size' must be [length, width]");
   length = number(j[0], "size");
   width = number(j[1], "size");
+  check_size(length, width, "size");
 }
 
 }  // namespace
@@ -60,6 +62,7 @@ std::vector<Point2> points_from_json(const nlohmann::json& j, const std::string&
     }
     pts.emplace_back(x, y);
   }
+  check_points(pts, name);
   return pts;
 }
 
@@ -93,6 +96,7 @@ Sample sample_from_json(const nlohmann::json& j) {
   s.agent = j.contains("agent") ? string_field(j, "agent") : "";
   s.t = j.contains("t") ? number(j["t"], "t") : 0.0;
   s.dt = j.contains("dt") ? number(j["dt"], "dt") : 0.5;
+  if (!(s.dt > 0)) throw InputError("field 'dt' must be positive");
   s.history = points_from_json(field(j, "history"), "history");
   s.future = j.contains("future") ? points_from_json(j["future"], "future") : std::vector<Point2>{};
   s.heading = j.contains("heading") && !j["heading"].is_null() ? number(j["heading"], "heading") : 0.0;
@@ -176,6 +180,7 @@ Prediction prediction_from_json(const nlohmann::json& j) {
       throw InputError("field 'probs' must have one number per mode");
     }
     for (const auto& v : probs) p.probs.push_back(number(v, "probs"));
+    check_probs(p.probs);
   } else if (p.modes.size() == 1) {
     p.probs = {1.0};
   } else {
@@ -198,14 +203,20 @@ nlohmann::ordered_json prediction_to_json(const Prediction& p) {
 }
 
 namespace {
-template <class T, class Parse>
-std::vector<T> read_jsonl(const std::string& path, Parse parse) {
+// `check(record, shape)` applies the shape of the file (configured or taken
+// from its first record); ids must be unique within the file.
+template <class T, class Parse, class Check>
+std::vector<T> read_jsonl(const std::string& path, const SampleShape& shape, Parse parse, Check check) {
   JsonlReader reader(path);
   std::vector<T> out;
+  ShapeCheck shape_check(shape);
+  UniqueIds ids;
   nlohmann::json j;
   while (reader.next(j)) {
     try {
       out.push_back(parse(j));
+      check(out.back(), shape_check);
+      ids.add(out.back().id, reader.line_number());
     } catch (const InputError& e) {
       throw InputError(reader.where() + ": " + e.what());
     }
@@ -214,12 +225,18 @@ std::vector<T> read_jsonl(const std::string& path, Parse parse) {
 }
 }  // namespace
 
-std::vector<Sample> read_samples(const std::string& path) {
-  return read_jsonl<Sample>(path, sample_from_json);
+std::vector<Sample> read_samples(const std::string& path, const SampleShape& shape) {
+  return read_jsonl<Sample>(path, shape, sample_from_json, [](const Sample& s, ShapeCheck& c) {
+    c.history(s.history.size());
+    c.future(s.future.size());
+    c.dt(s.dt);
+  });
 }
 
-std::vector<Prediction> read_predictions(const std::string& path) {
-  return read_jsonl<Prediction>(path, prediction_from_json);
+std::vector<Prediction> read_predictions(const std::string& path, const SampleShape& shape) {
+  return read_jsonl<Prediction>(path, shape, prediction_from_json, [](const Prediction& p, ShapeCheck& c) {
+    for (const auto& m : p.modes) c.prediction(static_cast<std::size_t>(m.rows()));
+  });
 }
 
 void write_samples(const std::string& path, const std::vector<Sample>& samples) {

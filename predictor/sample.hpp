@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "predictor/types.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
@@ -64,10 +65,13 @@ nlohmann::ordered_json points_to_json(std::span<const Point2> pts);
 nlohmann::ordered_json trajectory_to_json(const Trajectory& t);
 Trajectory trajectory_from_json(const nlohmann::json& j, const std::string& field);
 
-// Whole files. Errors carry "file:line: ...".
-std::vector<Sample> read_samples(const std::string& path);
+// Whole files. Errors carry "file:line: ...". Every record is validated
+// (predictor/validation.hpp): lengths and dt against `shape` (unset fields
+// from the first record), bounded coordinates, sizes, probabilities, unique
+// ids. A directory or other non-regular path is refused.
+std::vector<Sample> read_samples(const std::string& path, const SampleShape& shape = {});
 void write_samples(const std::string& path, const std::vector<Sample>& samples);
-std::vector<Prediction> read_predictions(const std::string& path);
+std::vector<Prediction> read_predictions(const std::string& path, const SampleShape& shape = {});
 void write_predictions(const std::string& path, const std::vector<Prediction>& predictions);
 
 }  // namespace trajfuse

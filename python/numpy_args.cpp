@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "predictor/validation.hpp"
+
 namespace trajfuse::python {
 
 void bad_argument(const std::string& message) { throw py::value_error(message); }
@@ -55,6 +57,14 @@ PointRows point_rows(const py::handle& obj, const std::string& name, int min_len
       const std::size_t point = p % static_cast<std::size_t>(rows.length);
       bad_argument(name + "[" + std::to_string(agent) + ", " + std::to_string(point) +
                    "] is not finite: every coordinate must be a finite number");
+    }
+    // The readers' bound (predictor/validation.hpp), so a value refused in a
+    // file is refused here too.
+    if (std::abs(x) > kMaxCoordinate || std::abs(y) > kMaxCoordinate) {
+      const std::size_t agent = p / static_cast<std::size_t>(rows.length);
+      const std::size_t point = p % static_cast<std::size_t>(rows.length);
+      bad_argument(name + "[" + std::to_string(agent) + ", " + std::to_string(point) +
+                   "] is beyond the coordinate bound of 1e7 m");
     }
     rows.points[p] = Point2(x, y);
   }
