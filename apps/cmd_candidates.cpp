@@ -9,6 +9,7 @@
 #include "predictor/candidates_io.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
 #include "predictor/mode_candidates.hpp"
 
 namespace trajfuse::cli {
@@ -39,6 +40,7 @@ void print_summary_row(std::ostream& os, const std::string& id, const CandidateS
 
 int run_candidates(const CandidatesOptions& opt) {
   const PredictorConfig config = opt.config.empty() ? PredictorConfig{} : load_predictor_config(opt.config);
+  PathGuard().input("--in", opt.in).input("--config", opt.config).output_file("--out", opt.out).check();
   const CandidateGenerator generator(config);
   JsonlReader reader(opt.in);
   AtomicFileWriter writer(opt.out);

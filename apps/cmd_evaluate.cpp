@@ -18,6 +18,7 @@
 #include "predictor/errors.hpp"
 #include "predictor/fusion_pipeline.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
 #include "predictor/predictor_config.hpp"
 
 namespace trajfuse::cli {
@@ -107,6 +108,11 @@ int run_evaluate(const EvaluateOptions& opt) {
   if (!fusion && opt.baseline.empty() && opt.predictions.empty()) {
     throw InputError("give --baseline and --fused, or one or more --predictions NAME=FILE");
   }
+  PathGuard guard;
+  guard.input("--samples", opt.samples).input("--baseline", opt.baseline).input("--fused", opt.fused);
+  guard.input("--model", opt.model).input("--predictor-config", opt.predictor_config);
+  for (const auto& arg : opt.predictions) guard.input("--predictions", split_named(arg).second);
+  guard.output_dir("--out", opt.out).check();
   nlohmann::ordered_json resolved;
   resolved["eval"] = eval_config_to_json(config);
 

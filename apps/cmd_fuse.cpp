@@ -11,6 +11,7 @@
 #include "predictor/fusion_data.hpp"
 #include "predictor/fusion_pipeline.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
 
 namespace trajfuse::cli {
 
@@ -31,9 +32,18 @@ double ade(const Trajectory& a, const std::vector<Point2>& truth) {
 }
 
 int run_fuse(const FuseOptions& opt) {
+  PathGuard()
+      .input("--model", opt.model)
+      .input("--samples", opt.samples)
+      .input("--baseline", opt.baseline)
+      .output_file("--out", opt.out)
+      .check();
   FusionPipeline pipeline(load_checkpoint(opt.model));
-  const std::vector<Sample> samples = read_samples(opt.samples);
-  const std::vector<Prediction> predictions = read_predictions(opt.baseline);
+  const PredictorConfig& pc = pipeline.model().predictor;
+  const SampleShape shape = sample_shape(pc.history, pc.horizon, pc.dt);
+  const std::vector<Sample> samples = read_samples(opt.samples, shape);
+  const std::vector<Prediction> predictions = read_predictions(opt.baseline, shape);
+  check_ids_subset(predictions, opt.baseline, samples, opt.samples);
   const std::vector<const Trajectory*> baselines =
       match_baselines(samples, opt.samples, predictions, opt.baseline);
 

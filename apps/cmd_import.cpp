@@ -20,6 +20,8 @@
 #include "eval/windows.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
+#include "predictor/validation.hpp"
 #include "predictor/version.hpp"
 
 namespace trajfuse::cli {
@@ -60,6 +62,17 @@ ImportConfig load_config(const CommonOptions& c) {
 }
 
 std::string manifest_path(const CommonOptions& c) { return c.manifest.empty() ? c.out + ".manifest.json" : c.manifest; }
+
+// Every output of an import (and its inputs) checked before reading a byte:
+// a manifest folder that is missing used to fail after the samples were
+// committed, leaving samples without their manifest.
+void check_paths(const CommonOptions& c, PathGuard guard) {
+  guard.input("--config", c.config)
+      .output_file("--out", c.out)
+      .output_file("--manifest", manifest_path(c))
+      .output_file("--tracks-out", c.tracks_out)
+      .check();
+}
 
 // Windows -> samples file. The ego is a neighbour and gives ego_future, but
 // is never a prediction target (Trajectron++'s robot node is not predicted).
@@ -110,6 +123,7 @@ void write_manifest(const CommonOptions& c, const ImportConfig& config, Json bod
 }
 
 int run_nuscenes(const NuScenesOptions& opt) {
+  check_paths(opt.common, PathGuard().input("--split-file", opt.split_file));
   const auto t0 = std::chrono::steady_clock::now();
   const ImportConfig config = load_config(opt.common);
   const NuScenesImportConfig& nc = config.nuscenes;
@@ -124,6 +138,13 @@ int run_nuscenes(const NuScenesOptions& opt) {
       selected[s] = true;
       present.insert(data.scenes[s].name);
     }
+  }
+  if (!opt.split_file.empty() && present.empty() && !split.scenes.empty()) {
+    // Zero samples from a list that matches nothing is a wrong list or a
+    // wrong --version, not a result.
+    throw InputError(opt.split_file + ":1: none of its " +
+                     std::to_string(split.scenes.size()) + " scenes (first " + shown_id(split.scenes.front()) +
+                     ") is in " + opt.dataroot + "/" + opt.version);
   }
   const NuScenesTracks tracks = build_nuscenes_tracks(data, selected, nc);
   if (!opt.common.tracks_out.empty()) write_tracks_csv(opt.common.tracks_out, tracks.tracks);
@@ -168,6 +189,7 @@ int run_nuscenes(const NuScenesOptions& opt) {
 }
 
 int run_csv(const CsvOptions& opt) {
+  check_paths(opt.common, PathGuard().input("--tracks", opt.tracks));
   ImportConfig config = load_config(opt.common);
   if (!opt.columns.empty()) {
     apply_column_mapping(config.csv.columns, opt.columns, "--columns");

@@ -9,6 +9,9 @@
 #include "predictor/baseline_registry.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
+#include "predictor/sample.hpp"
+#include "predictor/validation.hpp"
 #include "predictor/predictor_config.hpp"
 
 namespace trajfuse::cli {
@@ -27,6 +30,14 @@ struct PredictOptions {
 };
 
 int run_predict(const PredictOptions& opt) {
+  PathGuard()
+      .input("--samples", opt.samples)
+      .input("--config", opt.config)
+      .input("--predictor-config", opt.predictor_config)
+      .input("--predictions", opt.predictions)
+      .input("--checkpoint", opt.checkpoint)
+      .output_file("--out", opt.out)
+      .check();
   BaselineOptions options = opt.config.empty() ? BaselineOptions{} : load_baseline_options(opt.config);
   if (!opt.predictions.empty()) options.file = opt.predictions;
   if (!opt.command.empty()) options.external.command = opt.command;
@@ -35,7 +46,13 @@ int run_predict(const PredictOptions& opt) {
   options.external.dt = pc.dt;
   options.external.history = pc.history;
 
-  const std::vector<Sample> samples = read_samples(opt.samples);
+  const std::vector<Sample> samples = read_samples(opt.samples, sample_shape(pc.history, pc.horizon, pc.dt));
+  if (opt.predictor == "file") {
+    // The file predictor serves records by id; one for a sample that is not
+    // there means the two files do not belong together.
+    check_ids_subset(read_predictions(options.file, sample_shape(pc.history, pc.horizon, pc.dt)), options.file,
+                     samples, opt.samples);
+  }
   auto predictor = make_predictor(opt.predictor, options);
 
   // One call per tick (scene, time), as the closed loop would make it.

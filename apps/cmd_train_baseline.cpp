@@ -9,6 +9,7 @@
 #include "predictor/context_net.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
 #include "predictor/version.hpp"
 
 namespace trajfuse::cli {
@@ -20,15 +21,22 @@ struct TrainBaselineOptions {
   std::string heldout;
   std::string out;
   std::string config;
-  int epochs = 0;
+  int epochs = 0;  // 0: the config's (the option itself must be positive)
   bool quiet = false;
 };
 
 int run_train_baseline(const TrainBaselineOptions& opt) {
+  PathGuard()
+      .input("--train", opt.train)
+      .input("--heldout", opt.heldout)
+      .input("--config", opt.config)
+      .output_file("--out", opt.out)
+      .check();
   ContextNetConfig config = opt.config.empty() ? ContextNetConfig{} : load_context_net_config(opt.config);
   if (opt.epochs > 0) config.epochs = opt.epochs;
-  const std::vector<Sample> train = read_samples(opt.train);
-  const std::vector<Sample> heldout = read_samples(opt.heldout);
+  const SampleShape shape = sample_shape(config.encoder.history, config.encoder.horizon, config.encoder.dt);
+  const std::vector<Sample> train = read_samples(opt.train, shape);
+  const std::vector<Sample> heldout = read_samples(opt.heldout, shape);
   if (!opt.quiet) {
     std::cerr << "trajfuse train-baseline: context_net on " << train.size() << " training and " << heldout.size()
               << " held-out samples, " << config.epochs << " epochs\n";
@@ -62,7 +70,8 @@ void add_train_baseline_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--heldout", opt->heldout, "held-out samples JSONL (epoch selection)")->required();
   sub->add_option("--out", opt->out, "checkpoint JSON to write")->required();
   sub->add_option("--config", opt->config, "context_net config YAML (configs/context_net.yaml)");
-  sub->add_option("--epochs", opt->epochs, "override training.epochs");
+  // 0 or a negative count used to be ignored silently.
+  sub->add_option("--epochs", opt->epochs, "override training.epochs")->check(CLI::PositiveNumber);
   sub->add_flag("--quiet", opt->quiet, "no per-epoch progress");
   commands.add(sub, [opt] { return run_train_baseline(*opt); });
 }

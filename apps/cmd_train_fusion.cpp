@@ -12,6 +12,7 @@
 #include "predictor/fusion_data.hpp"
 #include "predictor/fusion_training.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
 
 namespace trajfuse::cli {
 
@@ -35,14 +36,24 @@ nlohmann::ordered_json file_record(const std::string& path, const char* count_ke
 
 int run_train_fusion(const TrainFusionOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
+  PathGuard()
+      .input("--train", opt.train)
+      .input("--heldout", opt.heldout)
+      .input("--baseline", opt.baseline)
+      .input("--config", opt.config)
+      .input("--predictor-config", opt.predictor_config)
+      .output_file("--out", opt.out)
+      .output_file("--timing", opt.timing)
+      .check();
   FusionConfig config = opt.config.empty() ? FusionConfig{} : load_fusion_config(opt.config);
   if (opt.epochs > 0) config.epochs = opt.epochs;
   const PredictorConfig predictor =
       opt.predictor_config.empty() ? PredictorConfig{} : load_predictor_config(opt.predictor_config);
 
-  const std::vector<Sample> train = read_samples(opt.train);
-  const std::vector<Sample> heldout = read_samples(opt.heldout);
-  const std::vector<Prediction> baselines = read_predictions(opt.baseline);
+  const SampleShape shape = sample_shape(predictor.history, predictor.horizon, predictor.dt);
+  const std::vector<Sample> train = read_samples(opt.train, shape);
+  const std::vector<Sample> heldout = read_samples(opt.heldout, shape);
+  const std::vector<Prediction> baselines = read_predictions(opt.baseline, shape);
   check_disjoint(train, opt.train, heldout, opt.heldout);
   const FeatureBuilder builder(predictor, config.frame);
   const double beta = config.objective.smooth_l1_beta;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "predictor/errors.hpp"
+#include "predictor/path_guard.hpp"
 
 namespace trajfuse {
 
@@ -98,6 +99,7 @@ JsonlReader::JsonlReader(const std::string& path) : path_(path) {
     in_ = &std::cin;
     path_ = "<stdin>";
   } else {
+    check_input_file(path, "input");
     file_ = std::make_unique<std::ifstream>(path);
     if (!*file_) throw InputError(path + ": cannot open for reading");
     in_ = file_.get();
@@ -137,6 +139,9 @@ AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
   if (!parent.empty() && !std::filesystem::is_directory(parent)) {
     throw InputError(path_ + ": output folder does not exist");
   }
+  // The rename in commit() would replace a FIFO, a device or a symlink with
+  // a regular file: refuse anything but a regular file (or nothing).
+  PathGuard().output_file("output", path_).check();
   file_ = std::make_unique<std::ofstream>(temp_path_, std::ios::binary | std::ios::trunc);
   if (!*file_) throw InputError(path_ + ": cannot open for writing");
 }
@@ -168,6 +173,7 @@ void AtomicFileWriter::commit() {
 }
 
 std::string read_text_file(const std::string& path) {
+  check_input_file(path, "input");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open for reading");
   std::ostringstream ss;

@@ -9,6 +9,7 @@
 
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/staged_folder.hpp"
 #include "predictor/version.hpp"
 #include "eval/hash.hpp"
 #include "sim/ego_sample_filter.hpp"
@@ -27,15 +28,6 @@ constexpr const char* kTracks = "tracks.csv";
 constexpr const char* kSamples = "samples.jsonl";
 constexpr const char* kTiming = "timing.json";
 constexpr const char* kSumoLog = "sumo.log";
-
-// Clears what an earlier run left, manifest first: a folder must never hold a
-// manifest next to files of another run.
-void prepare_out_dir(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir)) throw InputError(dir + ": cannot create the output folder: " + ec.message());
-  for (const char* f : {kManifest, kTracks, kSamples, kTiming, kSumoLog}) fs::remove(fs::path(dir) / f, ec);
-}
 
 Json input_files_json(const SumoInputs& in) {
   Json j = Json::object();
@@ -76,8 +68,10 @@ std::string utc_now() {
 SimulateSummary simulate(const SimulateRequest& req) {
   const auto t0 = Clock::now();
   const Scenario& s = req.scenario;
-  prepare_out_dir(req.out_dir);
-  const fs::path out(req.out_dir);
+  // Built beside the folder and moved in at the end: a failed run keeps the
+  // folder's earlier complete run (its manifest) intact.
+  StagedFolder staged(req.out_dir);
+  const fs::path out(staged.path());
 
   RunOptions options;
   options.seed = req.seed;
@@ -167,6 +161,7 @@ SimulateSummary simulate(const SimulateRequest& req) {
   m["ego"] = s.ego ? Json{{"id", s.ego->id}, {"seen", run.ego_seen}} : Json(nullptr);
   m["resolved"] = {{"scenario", scenario_json}, {"config", config_json}};
   write_text_file_atomic((out / kManifest).string(), m.dump(2) + "\n");
+  staged.commit({kTracks, kSamples, kTiming, kSumoLog}, kManifest);
 
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return summary;
