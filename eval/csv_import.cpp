@@ -5,14 +5,19 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "predictor/errors.hpp"
 #include "predictor/math.hpp"
+#include "predictor/path_guard.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
 namespace {
+
+constexpr double kMaxAbsTimeMs = 1e17;
 
 // Splits one CSV line (RFC 4180 quotes, no embedded newlines).
 std::vector<std::string> split_csv_line(const std::string& line) {
@@ -52,12 +57,20 @@ struct Row {
 class CsvRowReader {
  public:
   CsvRowReader(const CsvImportRequest& req, const CsvImportConfig& config) : req_(req), config_(config) {
+    check_input_file(req.path, "--tracks");
     in_.open(req.path);
     if (!in_) throw InputError(req.path + ": cannot read the tracks file");
     std::string header;
     if (!std::getline(in_, header)) throw InputError(req.path + ": empty file (expected a header line)");
     line_ = 1;
     const auto names = split_csv_line(header);
+    // A repeated column name would silently map to its first occurrence.
+    std::set<std::string> unique_names;
+    for (const auto& n : names) {
+      if (!unique_names.insert(n).second) {
+        throw InputError(req.path + ":1: column " + shown_id(n) + " appears twice in the header");
+      }
+    }
     auto column = [&](const std::string& quantity, const std::string& name) -> int {
       if (name.empty()) return -1;
       const auto it = std::find(names.begin(), names.end(), name);
@@ -94,6 +107,7 @@ class CsvRowReader {
         fail("", "has " + std::to_string(fields_.size()) + " fields, the header " + std::to_string(columns_.size()));
       }
       row = Row{};
+      current_ = &row;
       row.line = line_;
       row.scene = scene_ >= 0 ? text(scene_) : default_scene_;
       row.agent = text(agent_);
@@ -102,6 +116,9 @@ class CsvRowReader {
       const double t = number(time_);
       const double ms = config_.time_unit == "s" ? t * 1000.0 : t;
       if (std::abs(ms - std::round(ms)) > 1e-6) fail(columns_[static_cast<std::size_t>(time_)], "is not a whole millisecond");
+      // Beyond 1e17 ms (3 million years) llround overflows; a span limit
+      // (import_csv_tracks) catches anything far smaller than this.
+      if (std::abs(ms) > kMaxAbsTimeMs) fail(columns_[static_cast<std::size_t>(time_)], "is out of range");
       row.point.t_ms = static_cast<std::int64_t>(std::llround(ms));
       row.point.x = number(x_);
       row.point.y = number(y_);
@@ -113,6 +130,7 @@ class CsvRowReader {
       }
       row.point.length = optional(length_);
       row.point.width = optional(width_);
+      check_row();
       return true;
     }
     return false;
@@ -121,7 +139,13 @@ class CsvRowReader {
   std::string where(int line) const { return req_.path + ":" + std::to_string(line); }
 
  private:
-  std::string text(int col) const { return fields_[static_cast<std::size_t>(col)]; }
+  // Ids end up in JSON, which must be UTF-8: a stray 0xFF byte is the
+  // row's fault, not a JSON library's.
+  std::string text(int col) const {
+    const std::string& s = fields_[static_cast<std::size_t>(col)];
+    if (!is_valid_utf8(s)) fail(columns_[static_cast<std::size_t>(col)], "is not valid UTF-8 text");
+    return s;
+  }
   [[noreturn]] void fail(const std::string& column, const std::string& what) const {
     throw InputError(where(line_) + (column.empty() ? ": row " : ": column '" + column + "' ") + what);
   }
@@ -140,6 +164,15 @@ class CsvRowReader {
     return v;
   }
   double number(int col) const { return parse(col); }
+  // The track-row checks every importer shares (predictor/validation.hpp).
+  void check_row() const {
+    try {
+      const TrackPoint& p = current_->point;
+      check_track_row(p.x, p.y, p.heading, p.speed, p.length, p.width);
+    } catch (const InputError& e) {
+      throw InputError(where(line_) + ": " + e.what());
+    }
+  }
   std::optional<double> optional(int col) const {
     if (col < 0 || fields_[static_cast<std::size_t>(col)].empty()) return std::nullopt;
     return parse(col);
@@ -147,6 +180,7 @@ class CsvRowReader {
 
   const CsvImportRequest& req_;
   const CsvImportConfig& config_;
+  const Row* current_ = nullptr;
   std::ifstream in_;
   int line_ = 0;
   std::vector<std::string> columns_, fields_;
@@ -185,7 +219,14 @@ std::vector<std::vector<TrackPoint>> resample_points(const std::vector<TrackPoin
     } else {
       const TrackPoint& a = rows[i];
       const TrackPoint& b = rows[i + 1];
-      if (run[i + 1] != run[i]) continue;  // t falls inside a gap
+      if (run[i + 1] != run[i]) {
+        // t falls inside a gap: go straight to the last grid time before the
+        // row after it (the loop's step then reaches the first one at or
+        // after it), so a gap of any length costs nothing.
+        const std::int64_t skip = (b.t_ms - t) / period_ms;
+        if (skip > 1) t += (skip - 1) * period_ms;
+        continue;
+      }
       const double w = static_cast<double>(t - a.t_ms) / static_cast<double>(b.t_ms - a.t_ms);
       p.t_ms = t;
       p.x = (1.0 - w) * a.x + w * b.x;
@@ -217,6 +258,12 @@ CsvImportResult import_csv_tracks(const CsvImportRequest& request, const CsvImpo
   std::map<std::pair<std::string, std::string>, std::vector<TrackPoint>> by_agent;
   std::map<std::pair<std::string, std::string>, std::string> types;
   std::map<std::string, std::int64_t> scene_start;
+  // Earliest and latest row of each scene, with their lines, for the span limit.
+  struct Span {
+    std::int64_t first_ms, last_ms;
+    int first_line, last_line;
+  };
+  std::map<std::string, Span> spans;
   Row row;
   std::map<std::tuple<std::string, std::string, std::int64_t>, int> seen;  // for repeated times
   while (reader.next(row)) {
@@ -228,17 +275,29 @@ CsvImportResult import_csv_tracks(const CsvImportRequest& request, const CsvImpo
     const auto key = std::make_pair(row.scene, row.agent);
     const auto [it, fresh] = seen.emplace(std::make_tuple(row.scene, row.agent, row.point.t_ms), row.line);
     if (!fresh) {
-      throw InputError(reader.where(row.line) + ": agent '" + row.agent + "' has a second row at t = " +
+      throw InputError(reader.where(row.line) + ": agent " + shown_id(row.agent) + " has a second row at t = " +
                        std::to_string(row.point.t_ms) + " ms (first at line " + std::to_string(it->second) + ")");
     }
     auto [type_it, new_agent] = types.emplace(key, row.type);
     if (!new_agent && type_it->second != row.type) {
-      throw InputError(reader.where(row.line) + ": agent '" + row.agent + "' changes type from '" + type_it->second +
-                       "' to '" + row.type + "'");
+      throw InputError(reader.where(row.line) + ": agent " + shown_id(row.agent) + " changes type from " + shown_id(type_it->second) +
+                       " to " + shown_id(row.type));
     }
     by_agent[key].push_back(row.point);
     auto [start, new_scene] = scene_start.emplace(row.scene, row.point.t_ms);
     if (!new_scene) start->second = std::min(start->second, row.point.t_ms);
+    Span& span = spans.try_emplace(row.scene, Span{row.point.t_ms, row.point.t_ms, row.line, row.line}).first->second;
+    if (row.point.t_ms < span.first_ms) span = {row.point.t_ms, span.last_ms, row.line, span.last_line};
+    if (row.point.t_ms > span.last_ms) span = {span.first_ms, row.point.t_ms, span.first_line, row.line};
+    if (span.last_ms - span.first_ms > kMaxSceneSpanMs) {
+      // One stray value (an epoch in microseconds among milliseconds) would
+      // otherwise make a grid of billions of points.
+      const int other = row.line == span.last_line ? span.first_line : span.last_line;
+      throw InputError(reader.where(row.line) + ": column '" + config.columns.time + "' (time) puts scene " +
+                       shown_id(row.scene) + " over " + std::to_string((span.last_ms - span.first_ms) / 3600000) +
+                       " h from its row at line " + std::to_string(other) + "; a scene may span at most " +
+                       std::to_string(kMaxSceneSpanMs / 3600000) + " h (check the time unit, --config csv.time_unit)");
+    }
   }
   const auto period_ms = static_cast<std::int64_t>(std::llround(dt_seconds * 1000.0));
   const double max_gap_ms = config.max_gap_periods * 1000.0 / request.rate_hz;

@@ -15,6 +15,10 @@
 namespace trajfuse {
 
 inline constexpr const char* kCsvSource = "csv";
+// Longest time span of one scene (its earliest to its latest row): one day.
+// A longer span is a wrong time unit or a stray value, never a recording
+// that fits in memory at 2 Hz per agent; it is exit 2 naming the row.
+inline constexpr std::int64_t kMaxSceneSpanMs = 24LL * 3600 * 1000;
 
 struct CsvImportRequest {
   std::string path;

@@ -71,6 +71,10 @@ std::vector<std::int64_t> read_seeds(YamlMap& root) {
       const std::int64_t a = parse_seed(YAML::Node(text.substr(0, dots)), where + line_of(n));
       const std::int64_t b = parse_seed(YAML::Node(text.substr(dots + 2)), where + line_of(n));
       if (b < a) root.fail("seeds", "range '" + text + "' ends before it starts");
+      if (b - a + 1 > kMaxSweepJobs) {
+        root.fail("seeds", "range '" + text + "' holds " + std::to_string(b - a + 1) + " seeds; a sweep may have at most " +
+                               std::to_string(kMaxSweepJobs) + " jobs (docs/sweeps.md, \"Limits\")");
+      }
       for (std::int64_t s = a; s <= b; ++s) seeds.push_back(s);
     }
   } else if (n.IsSequence()) {
@@ -218,8 +222,22 @@ SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& n
   if (c.command == "simulate" && !c.variants.empty()) root.fail("variants", "applies to command closed-loop only");
   // closed-loop takes no scenario overrides (--set) yet: fail here, not in every job.
   if (c.command == "closed-loop" && !c.parameters.empty()) root.fail("parameters", "apply to command simulate only");
+  {
+    // The grid's size before expanding it: a typo such as 1..100000000
+    // must not allocate gigabytes first. Grid values are counted with
+    // doubles so that no product overflows.
+    double size = static_cast<double>(c.scenarios.size()) * static_cast<double>(c.seeds.size()) *
+                  static_cast<double>(std::max<std::size_t>(1, c.variants.size()));
+    for (const auto& [k, values] : c.parameters) size *= static_cast<double>(values.size());
+    if (size > static_cast<double>(kMaxSweepJobs)) {
+      throw InputError(name + ": the grid (keys 'scenarios' x 'parameters' x 'seeds' x 'variants') has " +
+                       format_double(size) + " jobs; a sweep may have at most " + std::to_string(kMaxSweepJobs) +
+                       " (docs/sweeps.md, \"Limits\")");
+    }
+  }
   c.include = read_assignments(root, "include");
   c.exclude = read_assignments(root, "exclude");
+  if (c.include.size() > static_cast<std::size_t>(kMaxSweepJobs)) root.fail("include", "has more entries than a sweep may have jobs");
   root.read("args", c.args);
   {
     YamlMap j = root.child("job");
@@ -258,6 +276,28 @@ SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& n
   }
   std::set<std::string> scenario_names;
   for (const auto& [n, f] : c.scenarios) scenario_names.insert(n);
+  // An exclude value the grid does not have matches nothing: a typo that
+  // would silently run the jobs meant to be left out.
+  for (std::size_t i = 0; i < c.exclude.size(); ++i) {
+    const std::string at = name + line_of(doc["exclude"][i]);
+    for (const auto& [k, v] : c.exclude[i]) {
+      bool known = false;
+      if (k == "scenario") {
+        known = scenario_names.count(v) > 0;
+      } else if (k == "seed") {
+        known = std::any_of(c.seeds.begin(), c.seeds.end(), [&](std::int64_t s) { return std::to_string(s) == v; });
+      } else if (k == "variant") {
+        known = std::find(c.variants.begin(), c.variants.end(), v) != c.variants.end();
+      } else {
+        for (const auto& [pk, values] : c.parameters) {
+          if (pk == k) known = std::find(values.begin(), values.end(), v) != values.end();
+        }
+      }
+      if (!known) {
+        throw InputError(at + ": exclude names " + k + " '" + v + "', which is not a value of the grid's '" + k + "'");
+      }
+    }
+  }
   for (const auto& e : c.include) {
     if (!has_key(e, "scenario") || !has_key(e, "seed")) throw InputError(name + ": each include entry needs scenario and seed");
     if (c.command == "closed-loop" && !has_key(e, "variant")) throw InputError(name + ": each include entry needs a variant");

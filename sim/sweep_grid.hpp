@@ -12,6 +12,9 @@
 namespace trajfuse::sim {
 
 inline constexpr const char* kSweepConfigFormat = "trajfuse.sweep-config/1";
+// Most jobs one sweep may expand to (grid and include together); a config
+// beyond it is exit 2 before anything is allocated (docs/sweeps.md, "Limits").
+inline constexpr std::int64_t kMaxSweepJobs = 100000;
 
 // Per-job policy. A job whose attempt exits 2 (bad input) is not retried: the
 // same input fails again.
