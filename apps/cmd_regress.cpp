@@ -4,6 +4,7 @@
 
 #ifdef TRAJFUSE_WITH_SUMO
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -38,12 +39,22 @@ std::map<std::string, double> read_reference(const std::string& path) {
     throw InputError(path + ": no reference (create it deliberately with --update-reference)");
   }
   const auto j = read_json_file(path);
-  if (j.value("format", std::string()) != sim::kRegressionReferenceFormat) {
-    throw InputError(path + ": format is not " + std::string(sim::kRegressionReferenceFormat));
+  // Checked by hand: json's value()/at() throw library errors (exit 3
+  // "internal error") on a reference that is, say, [1].
+  if (!j.is_object()) throw InputError(path + ":1: expected a JSON object (a regression reference)");
+  const auto format = j.find("format");
+  if (format == j.end() || !format->is_string() || *format != sim::kRegressionReferenceFormat) {
+    throw InputError(path + ": field 'format' is not " + std::string(sim::kRegressionReferenceFormat));
+  }
+  const auto metrics = j.find("metrics");
+  if (metrics == j.end() || !metrics->is_object()) {
+    throw InputError(path + ": field 'metrics' is missing or not an object of metric -> number");
   }
   std::map<std::string, double> m;
-  for (const auto& [k, v] : j.at("metrics").items()) {
-    if (!v.is_number()) throw InputError(path + ": metric '" + k + "' is not a number");
+  for (const auto& [k, v] : metrics->items()) {
+    if (!v.is_number() || !std::isfinite(v.get<double>())) {
+      throw InputError(path + ": field 'metrics." + k + "' is not a finite number");
+    }
     m[k] = v.get<double>();
   }
   return m;

@@ -12,6 +12,7 @@
 
 #include "apps/self_executable.hpp"
 #include "predictor/errors.hpp"
+#include "sim/sweep_check.hpp"
 #include "sim/sweep_grid.hpp"
 #include "sim/sweep_runner.hpp"
 #include "sim/sweep_shard.hpp"
@@ -43,6 +44,7 @@ int run_sweep_command(const SweepOptions& opt) {
     }
     return 0;
   }
+  sim::check_sweep_parameters(config);
   if (!opt.emit.empty()) {
     if (opt.emit != "slurm") throw InputError("--emit " + opt.emit + ": the only target is slurm");
     if (!shard.whole()) throw InputError("--emit slurm writes every shard; leave out --shard");

@@ -27,8 +27,13 @@ class NonFiniteFilter {
 
   int get() {
     if (pending_pos_ < pending_.size()) return static_cast<unsigned char>(pending_[pending_pos_++]);
+    // Counted one character late: the parser reads one ahead of what it has
+    // taken, so the line of its error is that of the character before.
+    if (newline_) ++line_;
+    newline_ = false;
     const int c = in_->sbumpc();
     if (c == EOF) return EOF;
+    newline_ = c == '\n';
     if (in_string_) {
       if (escape_) escape_ = false;
       else if (c == '\\') escape_ = true;
@@ -71,7 +76,15 @@ class NonFiniteFilter {
     return 'n';
   }
 
+
+ public:
+  // The line being read, 1-based: messages name it.
+  int line() const { return line_; }
+
+ private:
   std::streambuf* in_;
+  int line_ = 1;
+  bool newline_ = false;
   std::string pending_;
   std::size_t pending_pos_ = 0;
   bool in_string_ = false;
@@ -245,7 +258,7 @@ void for_each_record(const std::string& version_dir, const std::string& table,
       throw InputError(path + ": table '" + table + "' must be a JSON array of records");
     }
     if (depth == 1 && (event == Event::object_end || event == Event::value || event == Event::array_end)) {
-      each(TableRecord(parsed, path, table, index++));
+      each(TableRecord(parsed, path + ":" + std::to_string(filter.line()), table, index++));
       return false;
     }
     return true;
@@ -254,7 +267,11 @@ void for_each_record(const std::string& version_dir, const std::string& table,
     const nlohmann::json rest = nlohmann::json::parse(FilterIterator(&filter), FilterIterator(), callback);
     (void)rest;  // the (now empty) top-level array: every record went to `each`
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": table '" + table + "' is not valid JSON: " + e.what());
+    throw InputError(path + ":" + std::to_string(filter.line()) + ": table '" + table + "' is not valid JSON: " + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // 1e400 and the like: out_of_range, not parse_error, but the file's fault.
+    throw InputError(path + ":" + std::to_string(filter.line()) + ": table '" + table + "': " +
+                     (e.id == 406 ? std::string("a number is out of range (overflow)") : std::string(e.what())));
   }
   if (!top_is_array) throw InputError(path + ": table '" + table + "' must be a JSON array of records");
 }

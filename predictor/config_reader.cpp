@@ -145,9 +145,30 @@ void YamlMap::finish() const {
   }
 }
 
+namespace {
+// yaml-cpp keeps the first of two equal keys and drops the second without a
+// word; a config that says a thing twice is ambiguous, so it is an error.
+void reject_duplicate_keys(const YAML::Node& n, const std::string& name, int depth = 0) {
+  if (depth > 200) throw InputError(name + line_of(n) + ": nested more than 200 levels deep");
+  if (n.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar() && !keys.insert(kv.first.Scalar()).second) {
+        throw InputError(name + line_of(kv.first) + ": key '" + kv.first.Scalar() + "' appears twice in one mapping");
+      }
+      reject_duplicate_keys(kv.second, name, depth + 1);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) reject_duplicate_keys(e, name, depth + 1);
+  }
+}
+}  // namespace
+
 YAML::Node load_yaml_text(const std::string& text, const std::string& name) {
   try {
-    return YAML::Load(text);
+    YAML::Node doc = YAML::Load(text);
+    reject_duplicate_keys(doc, name);
+    return doc;
   } catch (const YAML::Exception& e) {
     throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML (" + e.msg +
                      ")");
@@ -157,7 +178,9 @@ YAML::Node load_yaml_text(const std::string& text, const std::string& name) {
 YAML::Node load_yaml_file(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": config file not found");
   try {
-    return YAML::LoadFile(path);
+    YAML::Node doc = YAML::LoadFile(path);
+    reject_duplicate_keys(doc, path);
+    return doc;
   } catch (const YAML::Exception& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML (" + e.msg +
                      ")");

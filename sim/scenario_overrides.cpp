@@ -67,7 +67,20 @@ Scenario load_scenario_with_overrides(const std::string& path, const std::vector
   if (!root.IsMap()) throw InputError(path + ": a scenario must be a mapping of keys to values");
   for (const auto& o : overrides) apply(root, o, path);
   const std::string base = std::filesystem::absolute(path).parent_path().string();
-  return scenario_from_node(root, path, base);
+  try {
+    return scenario_from_node(root, path, base);
+  } catch (const InputError& e) {
+    // A value set on the command line has no line in the file (yaml-cpp
+    // marks it line 1): blame the --set argument that put it there. The
+    // last override of a key is the one in effect.
+    const std::string what = e.what();
+    for (auto o = overrides.rbegin(); o != overrides.rend(); ++o) {
+      const std::size_t at = what.find("key '" + o->key + "'");
+      if (at == std::string::npos) continue;
+      throw InputError("--set " + o->key + "=" + o->value + " (over " + path + "): " + what.substr(at));
+    }
+    throw;
+  }
 }
 
 }  // namespace trajfuse::sim

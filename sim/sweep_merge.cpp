@@ -37,6 +37,12 @@ MergeResult merge_sweeps(const std::vector<std::string>& dirs, const std::string
   for (const auto& d : dirs) {
     const fs::path rec = fs::path(d) / "sweep.json";
     if (!fs::is_regular_file(rec)) {
+      // A shard still running has its jobs/ folder; anything else is a wrong
+      // argument (exit 2), not a shard that failed to finish (exit 3).
+      if (!fs::is_directory(d)) throw InputError(d + ": not a folder (give the shard folders of a sweep)");
+      if (!fs::is_directory(fs::path(d) / "jobs")) {
+        throw InputError(d + ": is not a sweep shard folder (no sweep.json, no jobs/)");
+      }
       unfinished.push_back(d);
       continue;
     }
@@ -83,18 +89,24 @@ MergeResult merge_sweeps(const std::vector<std::string>& dirs, const std::string
   }
 
   const std::string where0 = (fs::path(first.dir) / "sweep.json").string();
-  const std::vector<SweepField> fields = fields_from_json(first.doc.at("fields"), where0);
+  std::vector<SweepField> fields;
   std::vector<SweepRow> rows;
   std::set<std::string> ids;
   MergeResult result;
-  for (const auto& s : shards) {
-    const std::string where = (fs::path(s.dir) / "sweep.json").string();
-    for (const auto& j : s.doc.at("jobs")) {
-      SweepRow r = row_from_json(j, fields, where);
-      if (!ids.insert(r.id).second) throw InputError(where + ": job " + r.id + " appears in two shards");
-      if (r.status != "ok") result.failed_jobs.push_back(r.id + " (shard " + std::to_string(s.index) + ")");
-      rows.push_back(std::move(r));
+  std::string where = where0;
+  try {
+    fields = fields_from_json(first.doc.at("fields"), where0);
+    for (const auto& s : shards) {
+      where = (fs::path(s.dir) / "sweep.json").string();
+      for (const auto& j : s.doc.at("jobs")) {
+        SweepRow r = row_from_json(j, fields, where);
+        if (!ids.insert(r.id).second) throw InputError(where + ": job " + r.id + " appears in two shards");
+        if (r.status != "ok") result.failed_jobs.push_back(r.id + " (shard " + std::to_string(s.index) + ")");
+        rows.push_back(std::move(r));
+      }
     }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where + ": malformed sweep record: " + e.what());
   }
   const std::size_t expected = first.doc.value("jobs_in_sweep", std::size_t{0});
   if (rows.size() != expected) {
