@@ -22,6 +22,8 @@ endfunction()
 trajfuse_test_suite(test_predictor predictor trajfuse_predictor)
 trajfuse_test_suite(test_eval eval trajfuse_eval)
 trajfuse_test_suite(test_apps apps trajfuse_predictor)
+# Hostile input (issue 17): the real CLI on spoiled files, each case under `timeout 20`.
+trajfuse_test_suite(test_hostile hostile trajfuse_predictor)
 if(TRAJFUSE_WITH_SUMO)
   trajfuse_test_suite(test_sim sim trajfuse_sim)
   # A sweep as a Slurm job array on a one-node cluster the script starts and
