@@ -50,8 +50,8 @@ int run_predict(const PredictOptions& opt) {
   if (opt.predictor == "file") {
     // The file predictor serves records by id; one for a sample that is not
     // there means the two files do not belong together.
-    check_ids_subset(read_predictions(options.file, sample_shape(pc.history, pc.horizon, pc.dt)), options.file,
-                     samples, opt.samples);
+    // (Any horizon: longer predictions are cut to --predictor-config's.)
+    check_ids_subset(read_predictions(options.file), options.file, samples, opt.samples);
   }
   auto predictor = make_predictor(opt.predictor, options);
 

@@ -15,14 +15,10 @@ std::string list_first_ids(const std::vector<std::string>& ids, std::size_t show
 }
 
 FilePredictor::FilePredictor(const std::string& path) : path_(path) {
-  std::vector<std::string> duplicates;
+  // read_predictions refuses a repeated id (naming both lines).
   for (auto& p : read_predictions(path)) {
     const std::string id = p.id;
-    if (!by_id_.emplace(id, std::move(p)).second) duplicates.push_back(id);
-  }
-  if (!duplicates.empty()) {
-    throw InputError(path + ": " + std::to_string(duplicates.size()) + " duplicate sample id(s): " +
-                     list_first_ids(duplicates));
+    by_id_.emplace(id, std::move(p));
   }
 }
 

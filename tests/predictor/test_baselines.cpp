@@ -80,9 +80,10 @@ TEST(FilePredictor, DuplicateIdsAreAnErrorListingThem) {
   std::string text;
   for (int i = 0; i < 8; ++i) text += R"({"id": "d", "modes": [[[1,0]]]})" "\n";
   test::write_file(dir.file("p.jsonl"), text);
+  // The shared reader refuses the first repeat, naming both lines.
   const std::string msg = error_of<InputError>([&] { FilePredictor fp(dir.file("p.jsonl")); });
-  EXPECT_NE(msg.find("7 duplicate sample id(s)"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("and 2 more"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(dir.file("p.jsonl") + ":2: field 'id': 'd' appears again (first at line 1)"), std::string::npos)
+      << msg;
 }
 
 TEST(FilePredictor, MalformedRecordNamesFileAndLine) {
