@@ -1,6 +1,8 @@
 // The trajfuse command line: parses, dispatches to one subcommand, and turns
 // errors into one line on stderr and the documented exit code
 // (0 ok, 1 a gate failed, 2 bad input or usage, 3 a runtime failure).
+#include <yaml-cpp/yaml.h>
+
 #include <exception>
 #include <iostream>
 
@@ -47,6 +49,11 @@ int main(int argc, char** argv) {
     } catch (const RuntimeFailure& e) {
       std::cerr << name << ": runtime failure: " << e.what() << '\n';
       return static_cast<int>(ExitCode::kRuntime);
+    } catch (const YAML::Exception& e) {
+      // YAML is only ever read from the user's files: a conversion the strict
+      // readers did not foresee is still bad input, and yaml-cpp knows the line.
+      std::cerr << name << ": error: YAML input, line " << e.mark.line + 1 << ": " << e.msg << '\n';
+      return static_cast<int>(ExitCode::kBadInput);
     } catch (const std::exception& e) {
       std::cerr << name << ": internal error: " << e.what() << '\n';
       return static_cast<int>(ExitCode::kRuntime);

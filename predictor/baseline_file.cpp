@@ -1,6 +1,7 @@
 #include "predictor/baseline_file.hpp"
 
 #include "predictor/errors.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
@@ -8,7 +9,7 @@ std::string list_first_ids(const std::vector<std::string>& ids, std::size_t show
   std::string s;
   for (std::size_t i = 0; i < ids.size() && i < shown; ++i) {
     if (i) s += ", ";
-    s += "'" + ids[i] + "'";
+    s += shown_id(ids[i]);
   }
   if (ids.size() > shown) s += " and " + std::to_string(ids.size() - shown) + " more";
   return s;

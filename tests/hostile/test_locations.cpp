@@ -95,6 +95,16 @@ TEST(HostileLocations, SweepExcludeNamingAnUnknownScenarioIsRefused) {
   expect_refused(r, {config + ":7:", "exclude", "'higway'"}, dir.file("out"));
 }
 
+TEST(HostileLocations, AYamlShapeNoReaderForesawIsBadInputWithItsLine) {
+  TempDir dir;
+  const std::string config = dir.file("s.yaml");
+  // A list as a mapping key: yaml-cpp's own conversion error, not a crash.
+  test::write_file(config, "format: trajfuse.sweep-config/1\nname: s\nscenarios:\n  [a, b]: x.yaml\nseeds: [1]\n");
+  const auto r = run("sweep --config " + config + " --out " + dir.file("out") + " --list");
+  if (without_sumo(r)) GTEST_SKIP() << "built without SUMO";
+  expect_refused(r, {"line 4"}, dir.file("out"));
+}
+
 TEST(HostileLocations, MergeOfAFolderThatIsNotAShardIsBadInput) {
   TempDir dir;
   fs::create_directory(dir.file("random"));
