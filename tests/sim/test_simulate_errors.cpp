@@ -77,11 +77,17 @@ TEST(SimulateErrors, ASumoErrorMidRunFailsNamingScenarioVehicleAndTime) {
   EXPECT_NE(r.err.find("scenario 'broken'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("vehicle 'lost'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("t=20.000 s"), std::string::npos) << r.err;
-  for (const char* f : {"manifest.json", "tracks.csv", "samples.jsonl", "timing.json"}) {
+  // The earlier run is kept as it was (issue 17), and the failed one adds
+  // nothing: it was built in a staging folder beside `out`, now gone.
+  EXPECT_EQ(read_file(out + "/manifest.json"), "{\"format\": \"trajfuse.simulate/1\"}\n");
+  EXPECT_EQ(read_file(out + "/tracks.csv"), "old\n");
+  for (const char* f : {"samples.jsonl", "timing.json"}) {
     EXPECT_FALSE(std::filesystem::exists(out + "/" + f)) << f << " left behind";
   }
-  for (const auto& e : std::filesystem::directory_iterator(out)) {
-    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  for (const std::string& folder : {out, dir.path().string()}) {
+    for (const auto& e : std::filesystem::directory_iterator(folder)) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    }
   }
 }
 
