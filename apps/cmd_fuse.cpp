@@ -42,8 +42,9 @@ int run_fuse(const FuseOptions& opt) {
   const PredictorConfig& pc = pipeline.model().predictor;
   const SampleShape shape = sample_shape(pc.history, pc.horizon, pc.dt);
   const std::vector<Sample> samples = read_samples(opt.samples, shape);
+  // The baseline file may cover more samples than these (the one file
+  // train-fusion took for both sets); every sample needs exactly one.
   const std::vector<Prediction> predictions = read_predictions(opt.baseline, shape);
-  check_ids_subset(predictions, opt.baseline, samples, opt.samples);
   const std::vector<const Trajectory*> baselines =
       match_baselines(samples, opt.samples, predictions, opt.baseline);
 

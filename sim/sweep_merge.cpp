@@ -37,10 +37,11 @@ MergeResult merge_sweeps(const std::vector<std::string>& dirs, const std::string
   for (const auto& d : dirs) {
     const fs::path rec = fs::path(d) / "sweep.json";
     if (!fs::is_regular_file(rec)) {
-      // A shard still running has its jobs/ folder; anything else is a wrong
-      // argument (exit 2), not a shard that failed to finish (exit 3).
-      if (!fs::is_directory(d)) throw InputError(d + ": not a folder (give the shard folders of a sweep)");
-      if (!fs::is_directory(fs::path(d) / "jobs")) {
+      // A shard that never ran has no folder (or an empty one), one still
+      // running has its jobs/: both are unfinished (exit 3, named). A folder
+      // holding other things is a wrong argument (exit 2).
+      std::error_code ec;
+      if (fs::is_directory(d, ec) && !fs::is_empty(d, ec) && !fs::is_directory(fs::path(d) / "jobs", ec)) {
         throw InputError(d + ": is not a sweep shard folder (no sweep.json, no jobs/)");
       }
       unfinished.push_back(d);

@@ -15,8 +15,7 @@ namespace {
 struct Files {
   test::TempDir dir;
   std::string train = dir.file("train.jsonl"), heldout = dir.file("heldout.jsonl"),
-              baseline = dir.file("baseline.jsonl"), held_baseline = dir.file("held_baseline.jsonl"),
-              config = dir.file("fusion.yaml");
+              baseline = dir.file("baseline.jsonl"), config = dir.file("fusion.yaml");
   Files() {
     const auto t = test::make_synthetic_set("train", 200, 5), h = test::make_synthetic_set("held", 60, 6);
     write_samples(train, t.samples);
@@ -24,9 +23,6 @@ struct Files {
     std::vector<Prediction> all = t.baselines;
     all.insert(all.end(), h.baselines.begin(), h.baselines.end());
     write_predictions(baseline, all);
-    // fuse takes the predictions of its samples only (an id it has no
-    // sample for is refused: docs/validation.md).
-    write_predictions(held_baseline, h.baselines);
     test::write_file(config, "network:\n  hidden: [16, 8]\ntraining:\n  epochs: 2\n  batch_size: 32\n");
   }
   std::string train_args(const std::string& out) const {
@@ -51,7 +47,7 @@ TEST(FuseCommand, WritesWeightsFusedAndBaselinePerSample) {
   Files f;
   ASSERT_EQ(test::run_cli(f.train_args(f.dir.file("m.json"))).exit_code, 0);
   const auto r = test::run_cli("fuse --model " + f.dir.file("m.json") + " --samples " + f.heldout +
-                               " --baseline " + f.held_baseline + " --out " + f.dir.file("fused.jsonl"));
+                               " --baseline " + f.baseline + " --out " + f.dir.file("fused.jsonl"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream lines(test::read_file(f.dir.file("fused.jsonl")));
   std::string line;
