@@ -11,6 +11,7 @@
 
 #include "apps/self_executable.hpp"
 #include "predictor/errors.hpp"
+#include "studies/sweep_check.hpp"
 #include "studies/sweep_grid.hpp"
 #include "studies/sweep_runner.hpp"
 #include "studies/sweep_shard.hpp"
@@ -42,6 +43,7 @@ int run_sweep_command(const SweepOptions& opt) {
     }
     return 0;
   }
+  sim::check_sweep_parameters(config);
   if (!opt.emit.empty()) {
     if (opt.emit != "slurm") throw InputError("--emit " + opt.emit + ": the only target is slurm");
     if (!shard.whole()) throw InputError("--emit slurm writes every shard; leave out --shard");

@@ -1,6 +1,7 @@
 #include "predictor/baseline_file.hpp"
 
 #include "predictor/errors.hpp"
+#include "predictor/validation.hpp"
 
 namespace trajfuse {
 
@@ -8,21 +9,17 @@ std::string list_first_ids(const std::vector<std::string>& ids, std::size_t show
   std::string s;
   for (std::size_t i = 0; i < ids.size() && i < shown; ++i) {
     if (i) s += ", ";
-    s += "'" + ids[i] + "'";
+    s += shown_id(ids[i]);
   }
   if (ids.size() > shown) s += " and " + std::to_string(ids.size() - shown) + " more";
   return s;
 }
 
 FilePredictor::FilePredictor(const std::string& path) : path_(path) {
-  std::vector<std::string> duplicates;
+  // read_predictions refuses a repeated id (naming both lines).
   for (auto& p : read_predictions(path)) {
     const std::string id = p.id;
-    if (!by_id_.emplace(id, std::move(p)).second) duplicates.push_back(id);
-  }
-  if (!duplicates.empty()) {
-    throw InputError(path + ": " + std::to_string(duplicates.size()) + " duplicate sample id(s): " +
-                     list_first_ids(duplicates));
+    by_id_.emplace(id, std::move(p));
   }
 }
 

@@ -37,6 +37,13 @@ MergeResult merge_sweeps(const std::vector<std::string>& dirs, const std::string
   for (const auto& d : dirs) {
     const fs::path rec = fs::path(d) / "sweep.json";
     if (!fs::is_regular_file(rec)) {
+      // A shard that never ran has no folder (or an empty one), one still
+      // running has its jobs/: both are unfinished (exit 3, named). A folder
+      // holding other things is a wrong argument (exit 2).
+      std::error_code ec;
+      if (fs::is_directory(d, ec) && !fs::is_empty(d, ec) && !fs::is_directory(fs::path(d) / "jobs", ec)) {
+        throw InputError(d + ": is not a sweep shard folder (no sweep.json, no jobs/)");
+      }
       unfinished.push_back(d);
       continue;
     }
@@ -83,18 +90,24 @@ MergeResult merge_sweeps(const std::vector<std::string>& dirs, const std::string
   }
 
   const std::string where0 = (fs::path(first.dir) / "sweep.json").string();
-  const std::vector<SweepField> fields = fields_from_json(first.doc.at("fields"), where0);
+  std::vector<SweepField> fields;
   std::vector<SweepRow> rows;
   std::set<std::string> ids;
   MergeResult result;
-  for (const auto& s : shards) {
-    const std::string where = (fs::path(s.dir) / "sweep.json").string();
-    for (const auto& j : s.doc.at("jobs")) {
-      SweepRow r = row_from_json(j, fields, where);
-      if (!ids.insert(r.id).second) throw InputError(where + ": job " + r.id + " appears in two shards");
-      if (r.status != "ok") result.failed_jobs.push_back(r.id + " (shard " + std::to_string(s.index) + ")");
-      rows.push_back(std::move(r));
+  std::string where = where0;
+  try {
+    fields = fields_from_json(first.doc.at("fields"), where0);
+    for (const auto& s : shards) {
+      where = (fs::path(s.dir) / "sweep.json").string();
+      for (const auto& j : s.doc.at("jobs")) {
+        SweepRow r = row_from_json(j, fields, where);
+        if (!ids.insert(r.id).second) throw InputError(where + ": job " + r.id + " appears in two shards");
+        if (r.status != "ok") result.failed_jobs.push_back(r.id + " (shard " + std::to_string(s.index) + ")");
+        rows.push_back(std::move(r));
+      }
     }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where + ": malformed sweep record: " + e.what());
   }
   const std::size_t expected = first.doc.value("jobs_in_sweep", std::size_t{0});
   if (rows.size() != expected) {

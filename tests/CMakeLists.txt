@@ -29,7 +29,8 @@ function(trajfuse_test_suite name)
 endfunction()
 
 trajfuse_test_suite(test_predictor DIRS predictor LIBS trajfuse_predictor)
-trajfuse_test_suite(test_eval DIRS common formats eval apps LIBS trajfuse_eval)
+# hostile/: the real CLI on spoiled files (issue 17), each case under `timeout 20`.
+trajfuse_test_suite(test_eval DIRS common formats eval apps hostile LIBS trajfuse_eval)
 if(TRAJFUSE_WITH_SUMO)
   trajfuse_test_suite(test_sim DIRS scenario sim closedloop studies
     LIBS trajfuse_studies trajfuse_closedloop_sumo trajfuse_sim)
