@@ -38,16 +38,21 @@ int run_fuse(const FuseOptions& opt) {
       match_baselines(samples, opt.samples, predictions, opt.baseline);
 
   std::vector<HistoryView> histories;
+  std::vector<AgentContext> contexts;  // neighbours: the extended variant's leader block
   histories.reserve(samples.size());
-  for (const auto& s : samples) histories.emplace_back(s.history);
+  contexts.reserve(samples.size());
+  for (const auto& s : samples) {
+    histories.emplace_back(s.history);
+    contexts.push_back(AgentContext{s.length, s.neighbors});
+  }
   std::vector<FusionResult> results(samples.size());
   try {
-    pipeline.fuse_batch(histories, baselines, results);
+    pipeline.fuse_batch(histories, baselines, results, contexts);
   } catch (const InputError&) {
     // Name the record: rerun one by one to find the first bad sample.
     for (std::size_t i = 0; i < samples.size(); ++i) {
       try {
-        pipeline.fuse(histories[i], *baselines[i]);
+        pipeline.fuse(histories[i], *baselines[i], &contexts[i]);
       } catch (const InputError& inner) {
         throw InputError(opt.samples + ": sample '" + samples[i].id + "': " + inner.what());
       }

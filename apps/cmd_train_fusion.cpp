@@ -44,12 +44,11 @@ int run_train_fusion(const TrainFusionOptions& opt) {
   const std::vector<Sample> heldout = read_samples(opt.heldout);
   const std::vector<Prediction> baselines = read_predictions(opt.baseline);
   check_disjoint(train, opt.train, heldout, opt.heldout);
-  const FeatureBuilder builder(predictor, config.frame);
-  const double beta = config.objective.smooth_l1_beta;
+  const FeatureBuilder builder = make_feature_builder(predictor, config);
   const FusionDataset train_set = build_fusion_dataset(
-      builder, train, match_baselines(train, opt.train, baselines, opt.baseline), beta, opt.train);
+      builder, train, match_baselines(train, opt.train, baselines, opt.baseline), config, opt.train);
   const FusionDataset heldout_set = build_fusion_dataset(
-      builder, heldout, match_baselines(heldout, opt.heldout, baselines, opt.baseline), beta, opt.heldout);
+      builder, heldout, match_baselines(heldout, opt.heldout, baselines, opt.baseline), config, opt.heldout);
   const double prepare_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -33,6 +33,7 @@ nlohmann::ordered_json layout_to_json(const FeatureLayout& l) {
   add("mode_probs", l.probs_offset(), l.modes);
   add("most_probable_mode_onehot", l.onehot_offset(), l.modes);
   add("motion_summary", l.summary_offset(), kMotionSummarySize);
+  if (l.context > 0) add("leader_context", l.context_offset(), l.context);
   return blocks;
 }
 
@@ -62,7 +63,7 @@ nlohmann::ordered_json fusion_provenance(const PredictorConfig& predictor, const
 std::string checkpoint_to_text(const FusionModel& m) {
   const FeatureLayout layout = m.layout();
   nlohmann::ordered_json j;
-  j["format"] = kFusionCheckpointFormat;
+  j["format"] = m.fusion.is_paper() ? kFusionCheckpointFormat : kFusionCheckpointFormatExtended;
   j["provenance"] = m.provenance;
   j["config"] = fusion_configs_to_json(m.predictor, m.fusion);
 
@@ -111,15 +112,24 @@ std::string checkpoint_to_text(const FusionModel& m) {
 }
 
 FusionModel checkpoint_from_text(const std::string& text, const std::string& name) {
-  const Json j = open_sealed(text, name, kFusionCheckpointFormat);
+  const Json j = open_sealed(text, name,
+                             std::vector<std::string>{kFusionCheckpointFormat, kFusionCheckpointFormatExtended});
   Reader r(name);
   FusionModel m;
   m.provenance = r.object(j, "provenance", "");
   const Json& config = r.object(j, "config", "");
   m.predictor = predictor_config_from_yaml(r.object(config, "predictor", "config").dump(),
                                            name + ": config.predictor");
-  m.fusion = fusion_config_from_yaml(r.object(config, "fusion", "config").dump(),
-                                     name + ": config.fusion");
+  const Json& fusion = r.object(config, "fusion", "config");
+  // Format 1 predates variants: its config has no `variant` and is the paper.
+  const bool extended_format = r.string(j, "format", "") == kFusionCheckpointFormatExtended;
+  if (extended_format != fusion.contains("variant")) {
+    r.fail("config.fusion.variant", extended_format ? "is required in format 2" : "is not allowed in format 1");
+  }
+  m.fusion = fusion_config_from_yaml(fusion.dump(), name + ": config.fusion", FusionVariant::kPaper);
+  if (extended_format == m.fusion.is_paper()) {
+    r.fail("config.fusion.variant", "disagrees with the format (1: paper, 2: extended)");
+  }
   const FeatureLayout layout = m.layout();
 
   const Json& features = r.object(j, "features", "");

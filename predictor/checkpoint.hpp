@@ -14,7 +14,11 @@
 
 namespace trajfuse {
 
+// Format 1: the paper variant (method.md exactly). Format 2: the extended
+// variant (config.fusion.variant, the leader block, the standstill gate);
+// a build that predates it refuses it on the format line (exit 2).
 inline constexpr const char* kFusionCheckpointFormat = "trajfuse.fusion-checkpoint/1";
+inline constexpr const char* kFusionCheckpointFormatExtended = "trajfuse.fusion-checkpoint/2";
 
 // Provenance of a model trained now: trajfuse version, git commit, build type,
 // the hash of the resolved configs, the seed, and `inputs` (caller's record of

@@ -101,6 +101,11 @@ std::string seal_with_checksum(const nlohmann::ordered_json& doc) {
 }
 
 nlohmann::ordered_json open_sealed(const std::string& text, const std::string& name, const std::string& format) {
+  return open_sealed(text, name, std::vector<std::string>{format});
+}
+
+nlohmann::ordered_json open_sealed(const std::string& text, const std::string& name,
+                                   const std::vector<std::string>& formats) {
   nlohmann::ordered_json j;
   try {
     j = nlohmann::ordered_json::parse(text);
@@ -110,9 +115,13 @@ nlohmann::ordered_json open_sealed(const std::string& text, const std::string& n
   JsonFieldReader r(name);
   if (!j.is_object()) throw InputError(name + ": a checkpoint must be a JSON object");
   const std::string got = r.string(j, "format", "");
-  if (got != format) {
-    throw InputError(name + ": field 'format' is '" + got + "', this build reads '" + format + "'");
+  bool known = false;
+  std::string list;
+  for (const auto& f : formats) {
+    known = known || got == f;
+    list += (list.empty() ? "'" : " or '") + f + "'";
   }
+  if (!known) throw InputError(name + ": field 'format' is '" + got + "', this build reads " + list);
   const std::string stored = r.string(j, "checksum", "");
   const std::size_t at = text.rfind(kChecksumMember);
   if (at == std::string::npos) r.fail("checksum", "must be the last member of the document");

@@ -47,6 +47,9 @@ std::string seal_with_checksum(const nlohmann::ordered_json& doc);
 // Parses `text`, checks its "format" equals `format` and that the checksum
 // matches; InputError naming `name` otherwise.
 nlohmann::ordered_json open_sealed(const std::string& text, const std::string& name, const std::string& format);
+// The same accepting any of `formats` (the document's own is in its "format").
+nlohmann::ordered_json open_sealed(const std::string& text, const std::string& name,
+                                   const std::vector<std::string>& formats);
 
 // Layers as [{"in", "out", "weight": [out rows of in numbers], "bias": [out]}].
 nlohmann::ordered_json dense_layers_to_json(const DenseNetwork<double>& net);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "predictor/errors.hpp"
+#include "predictor/math.hpp"
 
 namespace trajfuse {
 
@@ -33,8 +34,66 @@ FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame fr
   layout_.modes = kNumModes;
 }
 
+FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame,
+                               const LeaderContextConfig& leader)
+    : FeatureBuilder(predictor, frame) {
+  leader_ = true;
+  leader_config_ = leader;
+  layout_.context = kLeaderContextSize;
+}
+
+bool is_standing(HistoryView history, const StandstillGateConfig& gate, double dt) {
+  const auto n = static_cast<int>(history.size());
+  if (n < gate.steps + 1) return false;
+  for (int i = n - gate.steps; i < n; ++i) {
+    if (!((history[i] - history[i - 1]).norm() < gate.speed * dt)) return false;
+  }
+  return true;
+}
+
+void leader_features(const LeaderContextConfig& c, const Point2& now, double heading, double speed, double dt,
+                     const AgentContext* context, std::span<double> out) {
+  std::fill(out.begin(), out.end(), 0.0);
+  if (!context) return;
+  // The lane corridor is judged in the heading frame whatever feature_frame is.
+  const FrameTransform frame = make_feature_frame(FeatureFrame::kHeading, now, heading);
+  const Neighbor* leader = nullptr;
+  double best_x = 0.0;
+  for (const Neighbor& nb : context->neighbors) {
+    if (nb.history.empty()) continue;
+    const Point2 p = frame.to_local(nb.history.back());
+    if (!(p.x() > 0.0 && p.x() <= c.range && std::abs(p.y()) <= c.lane_half_width)) continue;
+    if (std::abs(wrap_angle(nb.heading - heading)) > c.max_heading_difference) continue;
+    if (!leader || p.x() < best_x) {
+      leader = &nb;
+      best_x = p.x();
+    }
+  }
+  if (!leader) return;
+  const double gap = best_x - 0.5 * (context->length + leader->length);
+  const double along = leader->speed * std::cos(wrap_angle(leader->heading - heading));
+  const double closing = speed - along;
+  // Constant deceleration that cancels the closing speed within the gap.
+  const double required =
+      closing > 0.0 ? std::min(closing * closing / (2.0 * std::max(gap, c.min_gap)), c.max_required_decel) : 0.0;
+  out[0] = 1.0;
+  out[1] = gap;
+  out[2] = along;
+  out[3] = closing;
+  out[4] = required;
+  const auto& h = leader->history;
+  const std::size_t n = h.size();
+  if (n >= 4) {
+    // Speed of the last step minus that two steps earlier, over 2 dt.
+    const double v_last = (h[n - 1] - h[n - 2]).norm() / dt;
+    const double v_before = (h[n - 3] - h[n - 4]).norm() / dt;
+    out[5] = (v_last - v_before) / (2.0 * dt);
+    out[6] = 1.0;
+  }
+}
+
 void FeatureBuilder::build(HistoryView history, const Trajectory& baseline, FusionInputs& in,
-                           std::span<double> features) const {
+                           std::span<double> features, const AgentContext* context) const {
   const int horizon = layout_.horizon;
   validate_history(history, generator_.config().history);
   if (baseline.rows() != horizon) {
@@ -53,6 +112,11 @@ void FeatureBuilder::build(HistoryView history, const Trajectory& baseline, Fusi
     }
   }
   assemble_features(layout_, in.local, in.ekf.mode_probs, in.ekf.motion_summary, features);
+  if (leader_) {
+    leader_features(leader_config_, history.back(), in.ekf.state[UnicycleModel::THETA],
+                    in.ekf.state[UnicycleModel::V], generator_.config().dt, context,
+                    features.subspan(static_cast<std::size_t>(layout_.context_offset()), kLeaderContextSize));
+  }
 }
 
 void assemble_features(const FeatureLayout& layout,

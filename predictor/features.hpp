@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "predictor/mode_candidates.hpp"
+#include "predictor/sample.hpp"
 #include "predictor/types.hpp"
 
 namespace trajfuse {
@@ -24,10 +25,56 @@ std::string feature_frame_name(FeatureFrame frame);
 // Throws InputError on a name other than "heading" or "translate".
 FeatureFrame feature_frame_from_name(const std::string& name);
 
-// Where each block of phi starts, for a horizon T and M EKF modes.
+// A vehicle that stands in the last `steps` history steps (each shorter than
+// speed * dt) gets the weights (1, 0, ..., 0): exactly C_0. A softmax never
+// gives an exact zero, so without this any weight on a moving EKF candidate
+// moves a standing car (diagnosis in docs/fusion.md).
+struct StandstillGateConfig {
+  bool enabled = true;
+  double speed = 0.5;  // m/s, the stationary threshold of method.md section 9
+  int steps = 2;       // history steps that must all be slower than `speed`
+};
+
+// The nearest neighbour ahead in the agent's lane (feature frame: x > 0,
+// |y| <= lane_half_width, heading within max_heading_difference), as
+// features: present flag, gap, its speed along our heading, closing speed,
+// the constant deceleration that would stop the closing before the gap is
+// used up, its own acceleration (and whether it is known). Absent leader:
+// flag 0 and every other entry 0, so a missing leader is never a zero gap.
+struct LeaderContextConfig {
+  bool enabled = true;
+  double range = 50.0;                    // m ahead (the samples' neighbour radius)
+  double lane_half_width = 1.8;           // m
+  double max_heading_difference = 0.785;  // rad
+  double min_gap = 0.5;                   // m, floor of the gap in the required deceleration
+  double max_required_decel = 10.0;       // m/s^2, clip of the required deceleration
+};
+
+inline constexpr int kLeaderContextSize = 7;
+
+// What a sample carries beyond the history (extended variant only). A null
+// context, or one without neighbours, is "no leader": flag 0.
+struct AgentContext {
+  double length = 0.0;  // the agent's own length, m (0 if unknown)
+  std::span<const Neighbor> neighbors;
+};
+
+// True when each of the last `steps` history steps is shorter than speed * dt.
+bool is_standing(HistoryView history, const StandstillGateConfig& gate, double dt);
+
+// The leader block (kLeaderContextSize numbers, LeaderContextConfig):
+// [present, gap, leader speed along our heading, closing speed,
+//  required deceleration, leader acceleration, leader acceleration known].
+// now/heading/speed: the agent's q_now, x_hat.theta and x_hat.v.
+void leader_features(const LeaderContextConfig& config, const Point2& now, double heading, double speed,
+                     double dt, const AgentContext* context, std::span<double> out);
+
+// Where each block of phi starts, for a horizon T and M EKF modes, plus the
+// optional context blocks of the extended variant at the end.
 struct FeatureLayout {
   int horizon = 6;
   int modes = kNumModes;
+  int context = 0;  // kLeaderContextSize with leader context, else 0
 
   int trajectory_size() const { return 2 * horizon; }
   int baseline_offset() const { return 0; }
@@ -37,7 +84,8 @@ struct FeatureLayout {
   int probs_offset() const { return trajectory_size() * (modes + 2); }
   int onehot_offset() const { return probs_offset() + modes; }
   int summary_offset() const { return onehot_offset() + modes; }
-  int length() const { return summary_offset() + kMotionSummarySize; }
+  int context_offset() const { return summary_offset() + kMotionSummarySize; }
+  int length() const { return context_offset() + context; }
 };
 
 // The feature frame: origin at q_now, +x along the EKF heading (heading) or
@@ -72,12 +120,14 @@ struct FusionInputs {
 class FeatureBuilder {
  public:
   FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame);
+  // With the leader block appended (extended variant).
+  FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame, const LeaderContextConfig& leader);
 
   // history: config.history finite points; baseline: config.horizon points.
   // Throws InputError otherwise. Fills `inputs` and writes phi into
   // `features` (layout().length() numbers). Never allocates.
   void build(HistoryView history, const Trajectory& baseline, FusionInputs& inputs,
-             std::span<double> features) const;
+             std::span<double> features, const AgentContext* context = nullptr) const;
 
   const FeatureLayout& layout() const { return layout_; }
   const CandidateGenerator& generator() const { return generator_; }
@@ -87,6 +137,8 @@ class FeatureBuilder {
   CandidateGenerator generator_;
   FeatureFrame frame_;
   FeatureLayout layout_;
+  bool leader_ = false;
+  LeaderContextConfig leader_config_;
 };
 
 // phi from candidates already in the feature frame (C_0..C_M), the mode

@@ -7,9 +7,40 @@ namespace trajfuse {
 
 namespace {
 
-FusionConfig from_node(const YAML::Node& root_node, const std::string& name) {
+void read_extended(YamlMap& root, ExtendedFusionConfig& e) {
+  YamlMap ext = root.child("extended");
+  YamlMap gate = ext.child("standstill_gate");
+  gate.read("enabled", e.standstill_gate.enabled);
+  gate.read("speed", e.standstill_gate.speed);
+  gate.read("steps", e.standstill_gate.steps);
+  gate.finish();
+  YamlMap leader = ext.child("leader");
+  leader.read("enabled", e.leader.enabled);
+  leader.read("range", e.leader.range);
+  leader.read("lane_half_width", e.leader.lane_half_width);
+  leader.read("max_heading_difference", e.leader.max_heading_difference);
+  leader.read("min_gap", e.leader.min_gap);
+  leader.read("max_required_decel", e.leader.max_required_decel);
+  leader.finish();
+  ext.read("regime_balance", e.regime_balance);
+  ext.finish();
+}
+
+FusionConfig from_node(const YAML::Node& root_node, const std::string& name,
+                       const FusionVariant* absent_variant) {
   FusionConfig c;
   YamlMap root(root_node, name, "");
+  if (absent_variant && !root.has("variant")) c.variant = *absent_variant;
+  std::string variant = fusion_variant_name(c.variant);
+  root.read("variant", variant);
+  if (variant == "paper") {
+    c.variant = FusionVariant::kPaper;
+  } else if (variant == "extended") {
+    c.variant = FusionVariant::kExtended;
+  } else {
+    root.fail("variant", "is '" + variant + "', expected paper or extended");
+  }
+  read_extended(root, c.extended);
 
   YamlMap features = root.child("features");
   std::string frame = feature_frame_name(c.frame);
@@ -54,6 +85,8 @@ FusionConfig from_node(const YAML::Node& root_node, const std::string& name) {
 
 }  // namespace
 
+std::string fusion_variant_name(FusionVariant v) { return v == FusionVariant::kPaper ? "paper" : "extended"; }
+
 void FusionConfig::validate(const std::string& where) const {
   auto bad = [&](const std::string& key, const std::string& what) {
     throw InputError(where + ": key '" + key + "' " + what);
@@ -76,14 +109,32 @@ void FusionConfig::validate(const std::string& where) const {
   if (!(adam.beta1 >= 0 && adam.beta1 < 1)) bad("training.adam.beta1", "must be in [0, 1)");
   if (!(adam.beta2 >= 0 && adam.beta2 < 1)) bad("training.adam.beta2", "must be in [0, 1)");
   if (!(adam.eps > 0)) bad("training.adam.eps", "must be positive");
+  const ExtendedFusionConfig& e = extended;
+  if (!(e.standstill_gate.speed > 0)) bad("extended.standstill_gate.speed", "must be positive");
+  if (e.standstill_gate.steps < 1 || e.standstill_gate.steps > 7) {
+    bad("extended.standstill_gate.steps", "must be between 1 and 7 (history steps)");
+  }
+  if (!(e.leader.range > 0)) bad("extended.leader.range", "must be positive");
+  if (!(e.leader.lane_half_width > 0)) bad("extended.leader.lane_half_width", "must be positive");
+  if (!(e.leader.max_heading_difference > 0 && e.leader.max_heading_difference <= 3.15)) {
+    bad("extended.leader.max_heading_difference", "must be in (0, pi]");
+  }
+  if (!(e.leader.min_gap > 0)) bad("extended.leader.min_gap", "must be positive");
+  if (!(e.leader.max_required_decel > 0)) bad("extended.leader.max_required_decel", "must be positive");
+  if (!(e.regime_balance >= 0 && e.regime_balance <= 1)) bad("extended.regime_balance", "must be in [0, 1]");
 }
 
 FusionConfig load_fusion_config(const std::string& path) {
-  return from_node(load_yaml_file(path), path);
+  return from_node(load_yaml_file(path), path, nullptr);
 }
 
 FusionConfig fusion_config_from_yaml(const std::string& text, const std::string& name) {
-  return from_node(load_yaml_text(text, name), name);
+  return from_node(load_yaml_text(text, name), name, nullptr);
+}
+
+FusionConfig fusion_config_from_yaml(const std::string& text, const std::string& name,
+                                     FusionVariant absent_variant) {
+  return from_node(load_yaml_text(text, name), name, &absent_variant);
 }
 
 nlohmann::ordered_json fusion_config_to_json(const FusionConfig& c) {
@@ -105,6 +156,20 @@ nlohmann::ordered_json fusion_config_to_json(const FusionConfig& c) {
                       {"beta2", c.adam.beta2},
                       {"eps", c.adam.eps}};
   j["training"] = std::move(training);
+  if (c.is_paper()) return j;  // exactly the pre-variant keys (byte-identical checkpoints)
+  const ExtendedFusionConfig& e = c.extended;
+  j["variant"] = fusion_variant_name(c.variant);
+  j["extended"] = {
+      {"standstill_gate",
+       {{"enabled", e.standstill_gate.enabled}, {"speed", e.standstill_gate.speed}, {"steps", e.standstill_gate.steps}}},
+      {"leader",
+       {{"enabled", e.leader.enabled},
+        {"range", e.leader.range},
+        {"lane_half_width", e.leader.lane_half_width},
+        {"max_heading_difference", e.leader.max_heading_difference},
+        {"min_gap", e.leader.min_gap},
+        {"max_required_decel", e.leader.max_required_decel}}},
+      {"regime_balance", e.regime_balance}};
   return j;
 }
 

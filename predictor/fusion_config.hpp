@@ -21,7 +21,30 @@ struct FusionObjectiveConfig {
   double guard_margin = 0.05;
 };
 
+// Beyond the paper (issue 16, docs/fusion.md "Variants"). `paper` is
+// method.md exactly; `extended` switches on the pieces below. Only the
+// extended variant writes the keys below into its checkpoint (format /2), so a
+// paper checkpoint is byte for byte what it was before variants existed.
+enum class FusionVariant { kPaper, kExtended };
+std::string fusion_variant_name(FusionVariant v);
+
+// StandstillGateConfig and LeaderContextConfig live in features.hpp.
+struct ExtendedFusionConfig {
+  StandstillGateConfig standstill_gate;
+  LeaderContextConfig leader;
+  // Sample weights (N / (R n_r))^regime_balance by the truth-labelled regime
+  // of method.md section 9 (the samples' `regime`), normalised to mean 1:
+  // 0 = every sample alike (the paper), 1 = every regime alike.
+  double regime_balance = 0.0;
+};
+
 struct FusionConfig {
+  FusionVariant variant = FusionVariant::kPaper;
+  ExtendedFusionConfig extended;
+  bool is_paper() const { return variant == FusionVariant::kPaper; }
+  bool standstill_gate() const { return !is_paper() && extended.standstill_gate.enabled; }
+  bool leader_context() const { return !is_paper() && extended.leader.enabled; }
+  double regime_balance() const { return is_paper() ? 0.0 : extended.regime_balance; }
   // Section 6.
   FeatureFrame frame = FeatureFrame::kHeading;
   double std_floor = 1e-6;
@@ -42,8 +65,14 @@ struct FusionConfig {
 };
 
 FusionConfig load_fusion_config(const std::string& path);
+// `variant` absent from the text means the built-in default, except when
+// `absent_variant` is given (a format-1 checkpoint predates variants: paper).
 FusionConfig fusion_config_from_yaml(const std::string& text, const std::string& name);
-// The resolved config in the YAML file's nesting (also valid YAML input).
+FusionConfig fusion_config_from_yaml(const std::string& text, const std::string& name,
+                                     FusionVariant absent_variant);
+// The resolved config in the YAML file's nesting (also valid YAML input). The
+// paper variant writes exactly the keys it had before variants existed (no
+// `variant`, no `extended`): its checkpoints stay byte-identical.
 nlohmann::ordered_json fusion_config_to_json(const FusionConfig& c);
 
 }  // namespace trajfuse

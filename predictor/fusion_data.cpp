@@ -81,9 +81,28 @@ void check_disjoint(const std::vector<Sample>& a, const std::string& a_name,
   }
 }
 
+int regime_index(const std::string& name) {
+  static const char* const names[] = {"cv", "accel", "decel", "left", "right", "stationary"};
+  for (int r = 0; r < 6; ++r) {
+    if (name == names[r]) return r;
+  }
+  return -1;
+}
+
 FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vector<Sample>& samples,
                                    const std::vector<const Trajectory*>& baselines,
                                    double smooth_l1_beta, const std::string& name) {
+  FusionConfig paper;
+  paper.objective.smooth_l1_beta = smooth_l1_beta;
+  return build_fusion_dataset(builder, samples, baselines, paper, name);
+}
+
+FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vector<Sample>& samples,
+                                   const std::vector<const Trajectory*>& baselines, const FusionConfig& config,
+                                   const std::string& name) {
+  const double smooth_l1_beta = config.objective.smooth_l1_beta;
+  const bool extended = !config.is_paper();
+  const double dt = builder.generator().config().dt;
   const FeatureLayout& layout = builder.layout();
   const int n = static_cast<int>(samples.size());
   const int traj = layout.trajectory_size();
@@ -94,6 +113,10 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
   d.targets.resize(traj, n);
   d.baseline_loss.resize(n);
   d.oracle.resize(n);
+  if (extended) {
+    d.gated.assign(n, 0);
+    d.regime.assign(n, -1);
+  }
   FusionInputs inputs;
   for (int i = 0; i < n; ++i) {
     const Sample& s = samples[i];
@@ -102,7 +125,9 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
         throw InputError("future has " + std::to_string(s.future.size()) + " points, expected " +
                          std::to_string(layout.horizon));
       }
-      builder.build(s.history, *baselines[i], inputs, {d.features.col(i).data(), static_cast<std::size_t>(layout.length())});
+      const AgentContext context{s.length, s.neighbors};
+      builder.build(s.history, *baselines[i], inputs,
+                    {d.features.col(i).data(), static_cast<std::size_t>(layout.length())}, &context);
     } catch (const InputError& e) {
       throw InputError(name + ": sample '" + s.id + "': " + e.what());
     }
@@ -116,6 +141,10 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
     }
     d.baseline_loss[i] = mean_smooth_l1(d.candidates.col(i).head(traj), d.targets.col(i), smooth_l1_beta);
     d.oracle[i] = oracle_label(d.candidates.col(i), d.targets.col(i));
+    if (extended) {
+      d.gated[i] = config.standstill_gate() && is_standing(s.history, config.extended.standstill_gate, dt) ? 1 : 0;
+      d.regime[i] = regime_index(s.regime);
+    }
   }
   return d;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "predictor/features.hpp"
+#include "predictor/fusion_config.hpp"
 #include "predictor/sample.hpp"
 
 namespace trajfuse {
@@ -33,6 +34,11 @@ struct FusionDataset {
   Eigen::MatrixXd targets;     // Y: 2T x N
   std::vector<double> baseline_loss;  // b_i, mean SmoothL1 of C_0
   std::vector<int> oracle;            // k*_i
+  // Extended variant only (empty otherwise): samples the standstill gate
+  // fixes to C_0 (1) and the samples' truth-labelled regime index
+  // (cv, accel, decel, left, right, stationary; -1 when the sample has none).
+  std::vector<char> gated;
+  std::vector<int> regime;
   int size() const { return static_cast<int>(targets.cols()); }
 };
 
@@ -40,5 +46,13 @@ struct FusionDataset {
 FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vector<Sample>& samples,
                                    const std::vector<const Trajectory*>& baselines,
                                    double smooth_l1_beta, const std::string& name);
+// The same with what the fusion config's variant needs: the leader context
+// from each sample's neighbours, the standstill gate and the regimes.
+FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vector<Sample>& samples,
+                                   const std::vector<const Trajectory*>& baselines, const FusionConfig& config,
+                                   const std::string& name);
+
+// The regime names of method.md section 9 in the order of FusionDataset::regime.
+int regime_index(const std::string& name);
 
 }  // namespace trajfuse

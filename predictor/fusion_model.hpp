@@ -42,7 +42,16 @@ struct FusionModel {
   TrainingSummary training;
   nlohmann::ordered_json provenance = nlohmann::ordered_json::object();
 
-  FeatureLayout layout() const { return FeatureLayout{predictor.horizon, kNumModes}; }
+  FeatureLayout layout() const {
+    return FeatureLayout{predictor.horizon, kNumModes, fusion.leader_context() ? kLeaderContextSize : 0};
+  }
 };
+
+// The feature builder a fusion config asks for (the leader block only in the
+// extended variant with leader context on).
+inline FeatureBuilder make_feature_builder(const PredictorConfig& predictor, const FusionConfig& fusion) {
+  return fusion.leader_context() ? FeatureBuilder(predictor, fusion.frame, fusion.extended.leader)
+                                 : FeatureBuilder(predictor, fusion.frame);
+}
 
 }  // namespace trajfuse

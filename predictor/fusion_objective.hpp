@@ -5,6 +5,9 @@
 //   b_i = the same for C_0, k*_i = argmin_k ADE(C_k, Y_i) (lowest k on ties),
 //   L = mean(f) + l_ce CE(l, k*) + l_base mean(1 - w_0)
 //       + l_guard mean(max(0, f - b - guard_margin)).
+// With `sample_weight` (extended variant, regime balance) every term of
+// sample i is multiplied by its weight; without it the arithmetic is the
+// paper's, operation for operation.
 // Generic over the scalar so that the gradient check runs in double.
 #include <Eigen/Core>
 #include <cmath>
@@ -98,16 +101,18 @@ ObjectiveTerms fusion_objective(const Eigen::MatrixBase<DL>& logits,
                                 const Eigen::MatrixBase<DY>& targets,
                                 std::span<const Scalar> baseline_loss, std::span<const int> oracle,
                                 const FusionObjectiveConfig& config, double scale,
-                                BatchMatrix<Scalar>* d_logits) {
+                                BatchMatrix<Scalar>* d_logits,
+                                std::span<const double> sample_weight = {}) {
   using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, 64, 1>;
   const Eigen::Index K = logits.rows();
   const Eigen::Index n = targets.rows();
   const Scalar beta = static_cast<Scalar>(config.smooth_l1_beta);
-  const Scalar s = static_cast<Scalar>(scale);
   ObjectiveTerms terms;
   if (d_logits) d_logits->resize(K, logits.cols());
   Vec w(K), dw(K), y_hat(n), g(n);
   for (Eigen::Index i = 0; i < logits.cols(); ++i) {
+    const double sc = sample_weight.empty() ? scale : scale * sample_weight[static_cast<std::size_t>(i)];
+    const Scalar s = static_cast<Scalar>(sc);
     // w = softmax(l); log w_{k*} for the cross-entropy, both shifted by max(l).
     const Scalar m = logits.col(i).maxCoeff();
     Scalar total(0);
@@ -127,10 +132,10 @@ ObjectiveTerms fusion_objective(const Eigen::MatrixBase<DL>& logits,
     const Scalar excess = f - baseline_loss[i] - static_cast<Scalar>(config.guard_margin);
     const bool guard_active = excess > Scalar(0);
 
-    terms.smooth_l1 += scale * static_cast<double>(f);
-    terms.cross_entropy += scale * static_cast<double>(ce);
-    terms.baseline_retention += scale * static_cast<double>(Scalar(1) - w(0));
-    terms.guard += guard_active ? scale * static_cast<double>(excess) : 0.0;
+    terms.smooth_l1 += sc * static_cast<double>(f);
+    terms.cross_entropy += sc * static_cast<double>(ce);
+    terms.baseline_retention += sc * static_cast<double>(Scalar(1) - w(0));
+    terms.guard += guard_active ? sc * static_cast<double>(excess) : 0.0;
 
     if (!d_logits) continue;
     // dL/df_i = s (1 + l_guard [guard active]); df_i/dy_hat_j = sl1'(d_j) / n.

@@ -13,7 +13,8 @@ constexpr int kBatchBlock = 32;
 }  // namespace
 
 FusionPipeline::FusionPipeline(FusionModel model)
-    : model_(std::move(model)), builder_(model_.predictor, model_.fusion.frame), vector_forward_(model_.network),
+    : model_(std::move(model)), builder_(make_feature_builder(model_.predictor, model_.fusion)),
+      vector_forward_(model_.network),
       batch_forward_(model_.network) {
   const int length = builder_.layout().length();
   if (model_.network.input_size() != length || model_.network.output_size() != kNumFusionCandidates ||
@@ -27,7 +28,13 @@ FusionPipeline::FusionPipeline(FusionModel model)
   batch_forward_.forward_batch(batch_features_);  // sizes its buffers once
 }
 
-void FusionPipeline::finish(const FusionInputs& inputs, const double* logits, FusionResult& out) const {
+bool FusionPipeline::gated(HistoryView history) const {
+  return model_.fusion.standstill_gate() &&
+         is_standing(history, model_.fusion.extended.standstill_gate, model_.predictor.dt);
+}
+
+void FusionPipeline::finish(const FusionInputs& inputs, const double* logits, bool gated,
+                            FusionResult& out) const {
   // w = softmax(l), shifted by max(l).
   double m = logits[0];
   for (int k = 1; k < kNumFusionCandidates; ++k) m = std::max(m, logits[k]);
@@ -37,30 +44,37 @@ void FusionPipeline::finish(const FusionInputs& inputs, const double* logits, Fu
     total += out.weights[k];
   }
   for (double& w : out.weights) w /= total;
+  if (gated) {
+    // Standstill gate: exactly C_0 (a softmax never gives an exact zero).
+    out.weights.fill(0.0);
+    out.weights[0] = 1.0;
+  }
   const int horizon = builder_.layout().horizon;
   out.fused.setZero(horizon, 2);
   for (int k = 0; k < kNumFusionCandidates; ++k) out.fused += out.weights[k] * inputs.world[k];
 }
 
-void FusionPipeline::fuse(HistoryView history, const Trajectory& baseline, FusionResult& out) {
+void FusionPipeline::fuse(HistoryView history, const Trajectory& baseline, FusionResult& out,
+                          const AgentContext* context) {
   const auto length = static_cast<std::size_t>(features_.rows());
   std::span<double> phi(features_.data(), length);
-  builder_.build(history, baseline, inputs_, phi);
+  builder_.build(history, baseline, inputs_, phi, context);
   model_.stats.standardize(phi);
-  finish(inputs_, vector_forward_.forward(phi).data(), out);
+  finish(inputs_, vector_forward_.forward(phi).data(), gated(history), out);
 }
 
-FusionResult FusionPipeline::fuse(HistoryView history, const Trajectory& baseline) {
+FusionResult FusionPipeline::fuse(HistoryView history, const Trajectory& baseline, const AgentContext* context) {
   FusionResult out;
-  fuse(history, baseline, out);
+  fuse(history, baseline, out, context);
   return out;
 }
 
 void FusionPipeline::fuse_batch(std::span<const HistoryView> histories,
                                 std::span<const Trajectory* const> baselines,
-                                std::span<FusionResult> out) {
-  if (histories.size() != baselines.size() || histories.size() != out.size()) {
-    throw InputError("fuse_batch: histories, baselines and outputs differ in count");
+                                std::span<FusionResult> out, std::span<const AgentContext> contexts) {
+  if (histories.size() != baselines.size() || histories.size() != out.size() ||
+      (!contexts.empty() && contexts.size() != histories.size())) {
+    throw InputError("fuse_batch: histories, baselines, contexts and outputs differ in count");
   }
   const auto length = static_cast<std::size_t>(batch_features_.rows());
   const std::size_t total = histories.size();
@@ -68,12 +82,15 @@ void FusionPipeline::fuse_batch(std::span<const HistoryView> histories,
     const auto n = static_cast<Eigen::Index>(std::min<std::size_t>(kBatchBlock, total - begin));
     for (Eigen::Index j = 0; j < n; ++j) {
       std::span<double> phi(batch_features_.col(j).data(), length);
-      builder_.build(histories[begin + j], *baselines[begin + j], batch_inputs_[j], phi);
+      builder_.build(histories[begin + j], *baselines[begin + j], batch_inputs_[j], phi,
+                     contexts.empty() ? nullptr : &contexts[begin + j]);
       model_.stats.standardize(phi);
     }
     if (n < kBatchBlock) batch_features_.rightCols(kBatchBlock - n).setZero();  // unused columns stay finite
     const auto& logits = batch_forward_.forward_batch(batch_features_);
-    for (Eigen::Index j = 0; j < n; ++j) finish(batch_inputs_[j], logits.col(j).data(), out[begin + j]);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      finish(batch_inputs_[j], logits.col(j).data(), gated(histories[begin + j]), out[begin + j]);
+    }
   }
 }
 

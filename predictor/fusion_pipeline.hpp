@@ -29,13 +29,17 @@ class FusionPipeline {
 
   // One agent. history: config history points, baseline: horizon points.
   // Throws InputError on bad input. Allocation-free after construction.
-  void fuse(HistoryView history, const Trajectory& baseline, FusionResult& out);
-  FusionResult fuse(HistoryView history, const Trajectory& baseline);
+  // `context` (neighbours, own length) feeds the extended variant's leader
+  // block; without it the leader is "absent". The paper variant ignores it.
+  void fuse(HistoryView history, const Trajectory& baseline, FusionResult& out,
+            const AgentContext* context = nullptr);
+  FusionResult fuse(HistoryView history, const Trajectory& baseline, const AgentContext* context = nullptr);
 
   // Many agents: the network runs on blocks of agents at once (each weight
   // loaded once per pair of agents). Same numbers as fuse() up to rounding.
+  // `contexts`: empty, or one per agent.
   void fuse_batch(std::span<const HistoryView> histories, std::span<const Trajectory* const> baselines,
-                  std::span<FusionResult> out);
+                  std::span<FusionResult> out, std::span<const AgentContext> contexts = {});
 
   // The candidates, EKF state and frame of the last single-agent fuse() call.
   const FusionInputs& last_inputs() const { return inputs_; }
@@ -43,7 +47,8 @@ class FusionPipeline {
   const FeatureBuilder& feature_builder() const { return builder_; }
 
  private:
-  void finish(const FusionInputs& inputs, const double* logits, FusionResult& out) const;
+  void finish(const FusionInputs& inputs, const double* logits, bool gated, FusionResult& out) const;
+  bool gated(HistoryView history) const;
 
   FusionModel model_;
   FeatureBuilder builder_;

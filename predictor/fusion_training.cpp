@@ -1,7 +1,9 @@
 #include "predictor/fusion_training.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <thread>
 
@@ -23,6 +25,7 @@ struct Shard {
   TrainMatrix features, candidates, targets, d_logits;
   std::vector<TrainScalar> baseline_loss;
   std::vector<int> oracle;
+  std::vector<double> weight;
   DenseWorkspace<TrainScalar> workspace;
   DenseNetwork<TrainScalar> grad;
   ObjectiveTerms terms;
@@ -32,6 +35,7 @@ struct TrainData {
   TrainMatrix features, candidates, targets;
   std::vector<TrainScalar> baseline_loss;
   std::vector<int> oracle;
+  std::vector<double> weight;  // regime balance; empty: all 1 (the paper)
 };
 
 TrainData to_train_data(const FusionDataset& d, const FeatureStats& stats) {
@@ -62,6 +66,7 @@ void run_shard(const DenseNetwork<TrainScalar>& net, const TrainData& data,
   s.targets.resize(data.targets.rows(), n);
   s.baseline_loss.resize(n);
   s.oracle.resize(n);
+  s.weight.resize(data.weight.empty() ? 0 : n);
   for (Eigen::Index j = 0; j < n; ++j) {
     const int i = order[begin + j];
     s.features.col(j) = data.features.col(i);
@@ -69,12 +74,13 @@ void run_shard(const DenseNetwork<TrainScalar>& net, const TrainData& data,
     s.targets.col(j) = data.targets.col(i);
     s.baseline_loss[j] = data.baseline_loss[i];
     s.oracle[j] = data.oracle[i];
+    if (!data.weight.empty()) s.weight[j] = data.weight[i];
   }
   const TrainMatrix& logits = net.forward(s.features, s.workspace);
   s.terms = fusion_objective<TrainScalar>(logits, s.candidates, s.targets,
                                           std::span<const TrainScalar>(s.baseline_loss),
                                           std::span<const int>(s.oracle), objective, scale,
-                                          &s.d_logits);
+                                          &s.d_logits, std::span<const double>(s.weight));
   net.backward(s.features, s.workspace, s.d_logits, s.grad);
 }
 
@@ -82,7 +88,8 @@ void run_shard(const DenseNetwork<TrainScalar>& net, const TrainData& data,
 
 template <class Scalar>
 AdeFde evaluate_fusion(const DenseNetwork<Scalar>& network, const BatchMatrix<Scalar>& features,
-                       const BatchMatrix<Scalar>& candidates, const BatchMatrix<Scalar>& targets) {
+                       const BatchMatrix<Scalar>& candidates, const BatchMatrix<Scalar>& targets,
+                       const std::vector<char>* gated) {
   const Eigen::Index total = features.cols();
   const Eigen::Index traj = targets.rows();
   const Eigen::Index k_count = candidates.rows() / traj;
@@ -96,6 +103,11 @@ AdeFde evaluate_fusion(const DenseNetwork<Scalar>& network, const BatchMatrix<Sc
     weights.resize(logits.rows(), n);
     softmax_columns<Scalar>(logits, weights);
     for (Eigen::Index j = 0; j < n; ++j) {
+      if (gated && !gated->empty() && (*gated)[static_cast<std::size_t>(begin + j)]) {
+        // Standstill gate: weights (1, 0, ..., 0), the output is C_0 exactly.
+        weights.col(j).setZero();
+        weights(0, j) = Scalar(1);
+      }
       fused.setZero();
       for (Eigen::Index k = 0; k < k_count; ++k) {
         fused += weights(k, j) * candidates.col(begin + j).segment(k * traj, traj);
@@ -108,9 +120,41 @@ AdeFde evaluate_fusion(const DenseNetwork<Scalar>& network, const BatchMatrix<Sc
 }
 
 template AdeFde evaluate_fusion<float>(const DenseNetwork<float>&, const BatchMatrix<float>&,
-                                       const BatchMatrix<float>&, const BatchMatrix<float>&);
+                                       const BatchMatrix<float>&, const BatchMatrix<float>&,
+                                       const std::vector<char>*);
 template AdeFde evaluate_fusion<double>(const DenseNetwork<double>&, const BatchMatrix<double>&,
-                                        const BatchMatrix<double>&, const BatchMatrix<double>&);
+                                        const BatchMatrix<double>&, const BatchMatrix<double>&,
+                                        const std::vector<char>*);
+
+std::vector<double> regime_weights(const FusionDataset& train, double balance) {
+  if (!(balance > 0)) return {};
+  constexpr int kRegimes = 6;
+  std::array<double, kRegimes> count{};
+  double total = 0.0;
+  for (int i = 0; i < train.size(); ++i) {
+    if (!train.gated.empty() && train.gated[static_cast<std::size_t>(i)]) continue;
+    const int r = train.regime.empty() ? -1 : train.regime[static_cast<std::size_t>(i)];
+    if (r < 0) {
+      throw InputError("training sample " + std::to_string(i + 1) +
+                       " has no regime label (extended.regime_balance needs the samples' 'regime')");
+    }
+    count[static_cast<std::size_t>(r)] += 1.0;
+    total += 1.0;
+  }
+  int present = 0;
+  for (double c : count) present += c > 0 ? 1 : 0;
+  // (N / (R n_r))^balance: 1 = every regime weighs the same in the loss.
+  std::vector<double> w(static_cast<std::size_t>(train.size()), 0.0);
+  double sum = 0.0;
+  for (int i = 0; i < train.size(); ++i) {
+    if (!train.gated.empty() && train.gated[static_cast<std::size_t>(i)]) continue;
+    const double n_r = count[static_cast<std::size_t>(train.regime[static_cast<std::size_t>(i)])];
+    w[static_cast<std::size_t>(i)] = std::pow(total / (present * n_r), balance);
+    sum += w[static_cast<std::size_t>(i)];
+  }
+  for (double& x : w) x *= total / sum;  // mean 1 over the trained samples
+  return w;
+}
 
 FusionModel train_fusion(const PredictorConfig& predictor, const FusionConfig& config,
                          const FusionDataset& train, const FusionDataset& heldout,
@@ -132,22 +176,30 @@ FusionModel train_fusion(const PredictorConfig& predictor, const FusionConfig& c
   SeededRandom shuffle_rng(static_cast<std::uint64_t>(config.seed) + 1);
   Adam<TrainScalar> adam(net, config.adam);
 
-  const TrainData data = to_train_data(train, model.stats);
+  TrainData data = to_train_data(train, model.stats);
+  data.weight = regime_weights(train, config.regime_balance());
   const TrainData held = to_train_data(heldout, model.stats);
+  // Samples the standstill gate fixes to C_0 carry no gradient: left out.
+  // Without the gate this is 0..N-1, so the paper's order is unchanged.
+  std::vector<int> trainable;
+  for (int i = 0; i < train.size(); ++i) {
+    if (train.gated.empty() || !train.gated[static_cast<std::size_t>(i)]) trainable.push_back(i);
+  }
+  if (trainable.empty()) throw InputError("every training sample is gated by the standstill gate");
 
   std::vector<Shard> shards(config.threads);
   for (auto& s : shards) s.grad = net.zeros_like();
   DenseNetwork<TrainScalar> best = net;
   double best_ade = 0.0;
-  std::vector<int> order(train.size());
+  std::vector<int> order(trainable.size());
 
   for (int epoch = 1; epoch <= config.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
-    std::iota(order.begin(), order.end(), 0);
+    std::copy(trainable.begin(), trainable.end(), order.begin());
     shuffle_rng.shuffle(std::span<int>(order));
     EpochRecord record;
     record.epoch = epoch;
-    const Eigen::Index total = train.size();
+    const auto total = static_cast<Eigen::Index>(order.size());
     for (Eigen::Index begin = 0; begin < total; begin += config.batch_size) {
       const Eigen::Index batch = std::min<Eigen::Index>(config.batch_size, total - begin);
       const double scale = 1.0 / static_cast<double>(batch);
@@ -180,7 +232,7 @@ FusionModel train_fusion(const PredictorConfig& predictor, const FusionConfig& c
       record.terms.guard += weight * batch_terms.guard;
     }
     record.loss = record.terms.total(config.objective);
-    const AdeFde eval = evaluate_fusion(net, held.features, held.candidates, held.targets);
+    const AdeFde eval = evaluate_fusion(net, held.features, held.candidates, held.targets, &heldout.gated);
     record.heldout_ade = eval.ade;
     record.heldout_fde = eval.fde;
     if (epoch == 1 || eval.ade < best_ade) {
@@ -200,7 +252,8 @@ FusionModel train_fusion(const PredictorConfig& predictor, const FusionConfig& c
   for (Eigen::Index c = 0; c < held_x.cols(); ++c) {
     model.stats.standardize({held_x.col(c).data(), static_cast<std::size_t>(held_x.rows())});
   }
-  const AdeFde final_eval = evaluate_fusion(model.network, held_x, heldout.candidates, heldout.targets);
+  const AdeFde final_eval =
+      evaluate_fusion(model.network, held_x, heldout.candidates, heldout.targets, &heldout.gated);
   TrainingSummary& summary = model.training;
   summary.epochs = config.epochs;
   summary.heldout_ade = final_eval.ade;

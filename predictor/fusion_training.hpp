@@ -27,8 +27,15 @@ struct AdeFde {
   double ade = 0.0;
   double fde = 0.0;
 };
+// `gated` (extended variant): samples whose output is C_0 by the standstill gate.
 template <class Scalar>
 AdeFde evaluate_fusion(const DenseNetwork<Scalar>& network, const BatchMatrix<Scalar>& features,
-                       const BatchMatrix<Scalar>& candidates, const BatchMatrix<Scalar>& targets);
+                       const BatchMatrix<Scalar>& candidates, const BatchMatrix<Scalar>& targets,
+                       const std::vector<char>* gated = nullptr);
+
+// Regime-balance sample weights (FusionConfig::regime_balance, mean 1 over
+// the samples not gated); empty when the balance is 0. InputError when a
+// sample has no regime label.
+std::vector<double> regime_weights(const FusionDataset& train, double balance);
 
 }  // namespace trajfuse

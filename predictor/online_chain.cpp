@@ -205,11 +205,13 @@ void OnlineChain::run_baseline(std::span<const Sample> agents, std::vector<Onlin
   histories_.resize(batch.size());
   c0_.resize(batch.size());
   fused_.resize(batch.size());
+  contexts_.resize(batch.size());
   for (std::size_t j = 0; j < batch.size(); ++j) {
     histories_[j] = batch[j].history;
     c0_[j] = &predictions_[j].most_probable();
+    contexts_[j] = AgentContext{batch[j].length, batch[j].neighbors};
   }
-  fusion_->fuse_batch(histories_, c0_, fused_);
+  fusion_->fuse_batch(histories_, c0_, fused_, contexts_);
   for (std::size_t j = 0; j < batch.size(); ++j) out[full_index_[j]].future = fused_[j].fused;
 }
 

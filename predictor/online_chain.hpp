@@ -89,6 +89,7 @@ class OnlineChain {
   std::vector<HistoryView> histories_;
   std::vector<const Trajectory*> c0_;
   std::vector<FusionResult> fused_;
+  std::vector<AgentContext> contexts_;  // neighbours for the extended fusion variant
 };
 
 }  // namespace trajfuse

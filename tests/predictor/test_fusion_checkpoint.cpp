@@ -81,7 +81,8 @@ TEST(Checkpoint, EditedWeightFailsTheChecksum) {
 }
 
 TEST(Checkpoint, UnknownFormatVersionIsAnError) {
-  const std::string text = edit_and_resign(checkpoint_to_text(model()), "\"format\"", "/1\"", "/2\"");
+  // Format 2 is the extended variant (docs/checkpoint.md); 9 is unknown.
+  const std::string text = edit_and_resign(checkpoint_to_text(model()), "\"format\"", "/1\"", "/9\"");
   EXPECT_NE(error_of(text).find("this build reads 'trajfuse.fusion-checkpoint/1'"), std::string::npos);
 }
 

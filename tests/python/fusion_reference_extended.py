@@ -1,0 +1,112 @@
+"""numpy forward pass of the extended fusion variant (docs/fusion.md "Variants").
+
+Written from docs/fusion.md and docs/checkpoint.md: the paper's phi (the
+untouched fusion_reference.py, method.md sections 2 to 6), then the leader
+block computed here from the sample's neighbours, the standstill gate, the MLP
+and the softmax. Shares no code with the C++ implementation.
+"""
+import json
+import math
+
+import numpy as np
+
+import fusion_reference as ref
+
+CHECKSUM_KEY = ',"checksum":"'
+
+
+def load_checkpoint(path):
+    raw = open(path, "rb").read()
+    doc = json.loads(raw)
+    at = raw.rfind(CHECKSUM_KEY.encode())
+    if doc["checksum"] != "fnv1a64:" + ref.fnv1a64_hex(raw[:at]):
+        raise ValueError("checksum mismatch")
+    if doc["format"] != "trajfuse.fusion-checkpoint/2":
+        raise ValueError("not an extended checkpoint: " + doc["format"])
+    return doc
+
+
+def paper_phi(doc, history, c0):
+    pred = ref.Predictor(doc["config"]["predictor"])
+    x_hat, cands, pi, summary = pred.candidates(history)
+    origin = np.array(history[-1], dtype=float)
+    if doc["features"]["frame"] == "heading":
+        c, s = math.cos(x_hat[2]), math.sin(x_hat[2])
+    else:
+        c, s = 1.0, 0.0
+    rot = np.array([[c, s], [-s, c]])
+    world = [np.array(c0, dtype=float)] + cands
+    local = [((p - origin) @ rot.T).reshape(-1) for p in world]
+    c_bar = sum(pi[k] * local[k + 1] for k in range(5))
+    onehot = np.zeros(5)
+    onehot[int(np.argmax(pi))] = 1.0
+    phi = np.concatenate([local[0]] + [local[k] - local[0] for k in range(1, 6)] +
+                         [c_bar - local[0], pi, onehot, summary])
+    return phi, world, x_hat
+
+
+def leader_block(cfg, sample, x_hat, dt):
+    """[present, gap, leader speed along, closing, required decel, leader accel, accel known]."""
+    out = np.zeros(7)
+    q = np.array(sample["history"][-1], dtype=float)
+    th, v = x_hat[2], x_hat[3]
+    best = None
+    for nb in sample.get("neighbors") or []:
+        h = nb["history"]
+        if not h:
+            continue
+        d = np.array(h[-1], dtype=float) - q
+        x = math.cos(th) * d[0] + math.sin(th) * d[1]
+        y = -math.sin(th) * d[0] + math.cos(th) * d[1]
+        if not (0.0 < x <= cfg["range"] and abs(y) <= cfg["lane_half_width"]):
+            continue
+        if abs(ref.wrap(nb.get("heading", 0.0) - th)) > cfg["max_heading_difference"]:
+            continue
+        if best is None or x < best[0]:
+            best = (x, nb)
+    if best is None:
+        return out
+    x, nb = best
+    own_len = (sample.get("size") or [0.0, 0.0])[0]
+    nb_len = (nb.get("size") or [0.0, 0.0])[0]
+    gap = x - 0.5 * (own_len + nb_len)
+    along = nb.get("speed", 0.0) * math.cos(ref.wrap(nb.get("heading", 0.0) - th))
+    closing = v - along
+    req = min(closing ** 2 / (2.0 * max(gap, cfg["min_gap"])), cfg["max_required_decel"]) if closing > 0 else 0.0
+    out[:5] = [1.0, gap, along, closing, req]
+    h = np.array(nb["history"], dtype=float)
+    if len(h) >= 4:
+        v1 = np.linalg.norm(h[-1] - h[-2]) / dt
+        v0 = np.linalg.norm(h[-3] - h[-4]) / dt
+        out[5] = (v1 - v0) / (2.0 * dt)
+        out[6] = 1.0
+    return out
+
+
+def standing(history, gate, dt):
+    h = np.array(history, dtype=float)
+    steps = gate["steps"]
+    if len(h) < steps + 1:
+        return False
+    return all(np.linalg.norm(h[i] - h[i - 1]) < gate["speed"] * dt for i in range(len(h) - steps, len(h)))
+
+
+def fuse(doc, sample, c0):
+    ext = doc["config"]["fusion"]["extended"]
+    dt = doc["config"]["predictor"]["sample"]["dt"]
+    phi, world, x_hat = paper_phi(doc, sample["history"], c0)
+    if ext["leader"]["enabled"]:
+        phi = np.concatenate([phi, leader_block(ext["leader"], sample, x_hat, dt)])
+    assert phi.size == doc["features"]["length"]
+    a = (phi - np.array(doc["features"]["mean"])) / np.array(doc["features"]["std"])
+    layers = doc["network"]["layers"]
+    for i, layer in enumerate(layers):
+        a = np.array(layer["weight"], dtype=float) @ a + np.array(layer["bias"], dtype=float)
+        if i + 1 < len(layers):
+            a = np.maximum(a, 0.0)
+    e = np.exp(a - a.max())
+    w = e / e.sum()
+    if ext["standstill_gate"]["enabled"] and standing(sample["history"], ext["standstill_gate"], dt):
+        w = np.zeros(6)
+        w[0] = 1.0
+    return w, sum(w[k] * world[k] for k in range(6))
