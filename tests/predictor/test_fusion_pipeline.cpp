@@ -128,11 +128,51 @@ TEST(FusionPipeline, HeldOutAdeEqualsTheTrainingSummary) {
 }
 
 TEST(FusionPipeline, TranslateFrameModelAlsoGivesConvexOutput) {
+  // The translate frame (features.hpp) puts the origin at the last history
+  // point and keeps the world axes: cos = 1, sin = 0, and every local
+  // candidate is its world one minus that origin. The output is still the
+  // convex combination sum_k w_k C_k of the world-frame candidates.
   FusionPipeline pipeline(test::small_trained_model(FeatureFrame::kTranslate));
-  const FusionResult r = pipeline.fuse(fixture().set.samples[0].history, fixture().set.baselines[0].most_probable());
+  const Sample& s = fixture().set.samples[0];
+  const FusionResult r = pipeline.fuse(s.history, fixture().set.baselines[0].most_probable());
+  const FusionInputs& in = pipeline.last_inputs();
+  EXPECT_EQ(in.frame.origin.x(), s.history.back().x());
+  EXPECT_EQ(in.frame.origin.y(), s.history.back().y());
+  EXPECT_EQ(in.frame.cos_theta, 1.0);
+  EXPECT_EQ(in.frame.sin_theta, 0.0);
+  Trajectory combination = Trajectory::Zero(r.fused.rows(), 2);
   double sum = 0;
-  for (double w : r.weights) sum += w;
+  for (int k = 0; k < kNumFusionCandidates; ++k) {
+    EXPECT_GT(r.weights[k], 0.0);
+    sum += r.weights[k];
+    combination += r.weights[k] * in.world[k];
+    for (int t = 0; t < in.world[k].rows(); ++t) {
+      const Point2 expected = in.world[k].row(t).transpose() - s.history.back();
+      EXPECT_NEAR((in.local[k].row(t).transpose() - expected).norm(), 0.0, 1e-9) << "candidate " << k << " step " << t;
+    }
+  }
   EXPECT_NEAR(sum, 1.0, 1e-12);
+  EXPECT_NEAR((r.fused - combination).cwiseAbs().maxCoeff(), 0.0, 1e-9);
+}
+
+TEST(FusionPipeline, TranslateFrameOutputMovesWithTheInput) {
+  // Features in the translate frame do not depend on where the agent is:
+  // shifting history and baseline by d leaves the weights as they were and
+  // shifts the fused trajectory by d.
+  FusionPipeline pipeline(test::small_trained_model(FeatureFrame::kTranslate));
+  const Sample& s = fixture().set.samples[5];
+  const Trajectory& c0 = fixture().set.baselines[5].most_probable();
+  const FusionResult r = pipeline.fuse(s.history, c0);
+  const Point2 d(125.0, -40.0);
+  std::vector<Point2> shifted_history;
+  for (const Point2& p : s.history) shifted_history.push_back(p + d);
+  Trajectory shifted_c0 = c0;
+  shifted_c0.rowwise() += d.transpose();
+  const FusionResult moved = pipeline.fuse(shifted_history, shifted_c0);
+  for (int k = 0; k < kNumFusionCandidates; ++k) EXPECT_NEAR(moved.weights[k], r.weights[k], 1e-9);
+  Trajectory expected = r.fused;
+  expected.rowwise() += d.transpose();
+  EXPECT_NEAR((moved.fused - expected).cwiseAbs().maxCoeff(), 0.0, 1e-8);
 }
 
 TEST(FusionPipeline, RejectsHistoryOfWrongLength) {
