@@ -55,6 +55,7 @@ struct ClosedLoopRunOptions {
   int oracle_iterations = 0;    // fixed-point iterations this oracle run closes (metrics; 0: not iterated)
   // Additions beyond the contract:
   std::string config_file;           // where the ClosedLoopConfig came from (manifest)
+  std::string sim_config_file;       // where the SimConfig came from ("" = built-in, = configs/sim.yaml)
   PredictorConfig predictor;         // the online chain's settings (configs/predictor.yaml)
   std::optional<double> duration;    // s; overrides the scenario's duration when set
   // Builds the baseline Predictor for baseline/fused/external (tests inject
@@ -62,9 +63,37 @@ struct ClosedLoopRunOptions {
   std::function<std::unique_ptr<Predictor>()> make_baseline;
 };
 
-// Runs and writes the run folder; manifest.json last. Throws RuntimeFailure
-// (SUMO error, predictor failure) naming scenario, seed, variant and time;
-// InputError for bad options (a missing checkpoint, an unreadable replay file).
+// One closed-loop run as an object a runner drives (after nuPlan's
+// Simulation): the constructor sets up (checks, run folder, online chain,
+// compiled scenario, libsumo session, recorder, stressors, ego inserter);
+// propagate() advances one SUMO step and, on the ego's control steps, plans
+// (every tick: live samples -> predictions -> nominal plan -> planner ->
+// warnings and pair records) and commands it; finish() closes SUMO and
+// writes the run folder, manifest.json last. The decisions themselves are
+// pure (closedloop/closed_loop_tick.hpp); this is the libsumo adapter.
+// Throws RuntimeFailure (SUMO error, predictor failure) naming scenario,
+// seed, variant and time; InputError for bad options (a missing checkpoint,
+// an unreadable replay file).
+class ClosedLoopSimulation {
+ public:
+  ClosedLoopSimulation(const Scenario& scenario, const SimConfig& sim, const ClosedLoopConfig& config,
+                       const ClosedLoopRunOptions& options);
+  ~ClosedLoopSimulation();
+  ClosedLoopSimulation(const ClosedLoopSimulation&) = delete;
+  ClosedLoopSimulation& operator=(const ClosedLoopSimulation&) = delete;
+
+  bool is_running() const;
+  void propagate();
+  void finish();
+  std::int64_t time_ms() const;  // simulation time now
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Runs and writes the run folder; manifest.json last (the runner of
+// ClosedLoopSimulation: propagate while running, then finish).
 void run_closed_loop(const Scenario& scenario, const SimConfig& sim, const ClosedLoopConfig& config,
                      const ClosedLoopRunOptions& options);
 
