@@ -1,8 +1,13 @@
 # The closed loop. trajfuse_closedloop is the pure part (config, ego
-# controller and planner, run-folder output, oracle truth), which the studies
-# read without SUMO; trajfuse_closedloop_sumo is the loop that drives libsumo.
-trajfuse_library(trajfuse_closedloop EXCLUDE closed_loop.cpp PUBLIC trajfuse_eval trajfuse_scenario)
+# controller and planner, per-tick decision and bookkeeping, run-folder
+# output, oracle truth and fixed point), which the studies read without
+# SUMO; trajfuse_closedloop_sumo is the loop that drives libsumo and the
+# replay built on it.
+set(TRAJFUSE_CLOSEDLOOP_SUMO_SOURCES closed_loop.cpp closed_loop_replay.cpp)
+trajfuse_library(trajfuse_closedloop EXCLUDE ${TRAJFUSE_CLOSEDLOOP_SUMO_SOURCES}
+  PUBLIC trajfuse_eval trajfuse_scenario)
 if(TRAJFUSE_WITH_SUMO)
-  trajfuse_library(trajfuse_closedloop_sumo SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop.cpp
+  list(TRANSFORM TRAJFUSE_CLOSEDLOOP_SUMO_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+  trajfuse_library(trajfuse_closedloop_sumo SOURCES ${TRAJFUSE_CLOSEDLOOP_SUMO_SOURCES}
     PUBLIC trajfuse_closedloop trajfuse_sim)
 endif()

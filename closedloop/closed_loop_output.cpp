@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/hash.hpp"
+#include "formats/csv.hpp"
 #include "eval/warnings.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
@@ -44,21 +45,6 @@ double percentile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 }  // namespace
 
 std::optional<double> ReplayCommands::find(const std::string& ego, std::int64_t t_ms) const {
@@ -68,28 +54,47 @@ std::optional<double> ReplayCommands::find(const std::string& ego, std::int64_t 
 }
 
 ReplayCommands read_replay_commands(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read the ego commands to replay");
-  std::string line;
-  if (!std::getline(in, line) || line != kEgoCsvHeader) {
-    throw InputError(path + ":1: not an ego.csv of a closed-loop run (expected the header '" +
-                     std::string(kEgoCsvHeader) + "')");
-  }
+  if (!fs::is_regular_file(path)) throw InputError(path + ": cannot read the ego commands to replay");
+  const CsvTable csv(path, {"t", "ego", "commanded_speed"});
   ReplayCommands r;
-  int n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
-    const auto f = split_csv_line(line);
-    const auto t = f.size() == 12 ? seconds_to_ms(f[0]) : std::nullopt;
-    char* end = nullptr;
-    const double v = f.size() == 12 ? std::strtod(f[7].c_str(), &end) : NAN;
-    if (!t || f[7].empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) {
-      throw InputError(path + ":" + std::to_string(n) + ": malformed row (t and commanded_speed must be numbers)");
+  for (std::size_t i = 0; i < csv.size(); ++i) {
+    // Times as ms from their text, as the run wrote them (no rounding in between).
+    const auto t = seconds_to_ms(csv.text(i, "t"));
+    if (!t) {
+      throw InputError(path + ":" + std::to_string(csv.line(i)) + ": column 't': '" + csv.text(i, "t") +
+                       "' is not a time in seconds");
     }
-    r.add(f[1], *t, v);
+    r.add(csv.text(i, "ego"), *t, csv.number(i, "commanded_speed"));
   }
   return r;
+}
+
+std::vector<EgoPosition> read_ego_positions(const std::string& path) {
+  const CsvTable csv(path, {"t", "ego", "x", "y"});
+  std::vector<EgoPosition> out;
+  out.reserve(csv.size());
+  for (std::size_t i = 0; i < csv.size(); ++i) {
+    out.push_back({csv.text(i, "ego"), csv.text(i, "t"), Point2(csv.number(i, "x"), csv.number(i, "y"))});
+  }
+  return out;
+}
+
+ReplayAgreement compare_ego_positions(const std::vector<EgoPosition>& recorded,
+                                      const std::vector<EgoPosition>& replayed) {
+  std::map<std::pair<std::string, std::string>, Point2> at;
+  for (const auto& p : replayed) at[{p.ego, p.t}] = p.position;
+  std::map<std::pair<std::string, std::string>, Point2> before;
+  for (const auto& p : recorded) before[{p.ego, p.t}] = p.position;
+  ReplayAgreement a;
+  a.recorded = before.size();
+  for (const auto& [key, p] : before) {
+    const auto it = at.find(key);
+    if (it == at.end()) continue;
+    ++a.matched;
+    a.largest_difference_m =
+        std::max(a.largest_difference_m, std::hypot(it->second.x() - p.x(), it->second.y() - p.y()));
+  }
+  return a;
 }
 
 void fill_true_steps(RunLog& log, const TrackSet& tracks, const ClosedLoopConfig& config, int horizon,
@@ -180,11 +185,13 @@ std::vector<std::string> RunFolder::keep_inputs(const SumoInputs& in, std::uint6
   return names;
 }
 
-void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet& tracks) const {
-  const ClosedLoopConfig& config = *run.config;
-  const ClosedLoopRunOptions& options = *run.options;
-  const std::string variant = to_string(options.variant);
+namespace {
 
+// ego.csv, ticks.csv, tracks.csv, collisions.csv; returns the warning ticks
+// and the ego's collisions for metrics.json.
+std::pair<std::vector<WarningTick>, std::size_t> write_run_csv(const RunFolder& folder, const ClosedLoopConfig& config,
+                                                               const RunLog& log, const TrackSet& tracks) {
+  const auto path = [&](const char* name) { return folder.path(name); };
   {
     AtomicFileWriter f(path("ego.csv"));
     auto& o = f.stream();
@@ -226,6 +233,15 @@ void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet&
     f.commit();
   }
 
+  return {std::move(wticks), ego_collisions};
+}
+
+void write_run_metrics(const RunFolder& folder, const FinishedRun& run, const RunLog& log,
+                       const std::vector<WarningTick>& wticks, std::size_t ego_collisions) {
+  const ClosedLoopConfig& config = *run.config;
+  const ClosedLoopRunOptions& options = *run.options;
+  const std::string variant = to_string(options.variant);
+  const auto path = [&](const char* name) { return folder.path(name); };
   const SsmExtremes ssm = run.ssm ? read_ssm_extremes(path("ssm.xml")) : SsmExtremes{};
   const WarningMetrics wm = score_warnings(wticks, config.warnings, config.tick, log.ego_time / 3600.0);
   Json m;
@@ -256,6 +272,9 @@ void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet&
   m["tick_cost_us"] = nullptr;  // timings live in timing.json
   write_text_file_atomic(path("metrics.json"), dump_json(m) + "\n");
 
+}
+
+void write_run_timing(const RunFolder& folder, const FinishedRun& run) {
   Json timing;
   timing["format"] = "trajfuse.timing/1";
   Json wall = run.timing;
@@ -269,8 +288,14 @@ void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet&
                                             {"p99", percentile(c, 0.99)},
                                             {"max", *std::max_element(c.begin(), c.end())}};
   timing["simulated_seconds"] = run.end_s - run.begin_s;
-  write_text_file_atomic(path("timing.json"), timing.dump(2) + "\n");
+  write_text_file_atomic(folder.path("timing.json"), timing.dump(2) + "\n");
 
+}
+
+void write_run_manifest(const RunFolder& folder, const FinishedRun& run, const RunLog& log) {
+  const ClosedLoopConfig& config = *run.config;
+  const ClosedLoopRunOptions& options = *run.options;
+  const std::string variant = to_string(options.variant);
   const Json scenario_json = scenario_to_json(*run.scenario);
   const Json resolved = {{"scenario", scenario_json},
                          {"sim", sim_config_to_json(*run.sim)},
@@ -292,6 +317,8 @@ void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet&
                        {"external_command", options.external_command},
                        {"replay_commands", options.replay_commands},
                        {"oracle_truth", options.oracle_truth}};
+  // Named only when given, so that runs on the built-in settings keep their manifest.
+  if (!options.sim_config_file.empty()) man["provenance"]["sim_config_file"] = options.sim_config_file;
   man["config_hash"] = sha256_hex(dump_json(resolved));
   man["sumo_version"] = run.sumo_version;
   man["seeds"] = {{"sumo", options.seed}, {"stressors", options.seed}, {"perception", options.seed}};
@@ -302,7 +329,16 @@ void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet&
   man["ego"] = log.ego;
   man["stressors"] = run.stressor_counts;
   man["resolved"] = resolved;
-  write_text_file_atomic(path("manifest.json"), man.dump(2) + "\n");
+  write_text_file_atomic(folder.path("manifest.json"), man.dump(2) + "\n");
+}
+
+}  // namespace
+
+void RunFolder::write(const FinishedRun& run, const RunLog& log, const TrackSet& tracks) const {
+  const auto [wticks, ego_collisions] = write_run_csv(*this, *run.config, log, tracks);
+  write_run_metrics(*this, run, log, wticks, ego_collisions);
+  write_run_timing(*this, run);
+  write_run_manifest(*this, run, log);  // last: it marks the run finished
 }
 
 }  // namespace trajfuse::sim

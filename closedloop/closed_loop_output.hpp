@@ -78,8 +78,24 @@ class ReplayCommands {
  private:
   std::map<std::pair<std::string, std::int64_t>, double> speeds_;
 };
-// InputError naming file and line for a malformed file.
+// InputError naming file, line and column for a malformed file (read by
+// header name: columns t, ego, commanded_speed).
 ReplayCommands read_replay_commands(const std::string& path);
+
+// How closely a replay followed its recording: the ego positions of two
+// ego.csv files matched by (ego, time as written).
+struct EgoPosition {
+  std::string ego, t;
+  Point2 position = Point2::Zero();
+};
+std::vector<EgoPosition> read_ego_positions(const std::string& path);  // columns t, ego, x, y
+struct ReplayAgreement {
+  std::size_t recorded = 0;  // distinct (ego, t) of the recording
+  std::size_t matched = 0;   // of those, present in the replay
+  double largest_difference_m = 0.0;
+};
+ReplayAgreement compare_ego_positions(const std::vector<EgoPosition>& recorded,
+                                      const std::vector<EgoPosition>& replayed);
 
 // The true step of every pair: the other's recorded future (held at its last
 // point when it vanished) against the ego's nominal plan.

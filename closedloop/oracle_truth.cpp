@@ -63,17 +63,21 @@ double max_forecast_error(const std::vector<OracleForecast>& forecasts, const Tr
 
 #include "predictor/json_io.hpp"
 #include "common/process.hpp"
+#include "predictor/online_chain.hpp"
 
 namespace trajfuse::sim {
 
 OracleIterationResult iterate_oracle(const OracleIterationRequest& request) {
   namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::remove_all(request.work_dir, ec);  // an earlier fixed point is no truth for this one
   fs::create_directories(request.work_dir);
   OracleIterationResult result;
   for (int k = 0; k <= request.max_iterations; ++k) {
     const std::string dir = (fs::path(request.work_dir) / std::to_string(k)).string();
     std::vector<std::string> argv = request.base_argv;
-    argv.insert(argv.end(), {"--out", dir, "--quiet", "--predictor", k == 0 ? "none" : "oracle"});
+    const OnlineVariant v = k == 0 ? OnlineVariant::none : OnlineVariant::oracle;
+    argv.insert(argv.end(), {"--out", dir, "--quiet", "--predictor", to_string(v)});
     if (k > 0) argv.insert(argv.end(), {"--oracle-truth", result.last_dir, "--oracle-iterations", "0"});
     const std::string log = dir + ".log";
     const int code = run_process(argv, log);
@@ -90,6 +94,10 @@ OracleIterationResult iterate_oracle(const OracleIterationRequest& request) {
       result.converged = true;
       break;
     }
+  }
+  // Only the last iteration is the final run's truth; the others (and the logs) go.
+  for (const auto& e : fs::directory_iterator(request.work_dir)) {
+    if (e.path() != fs::path(result.last_dir)) fs::remove_all(e.path(), ec);
   }
   return result;
 }

@@ -75,6 +75,7 @@ struct OracleIterationResult {
   double error_m = 0.0;   // oracle_max_error_m of the last one
   bool converged = false;
 };
+// work_dir starts empty and keeps only the last iteration's folder.
 // RuntimeFailure naming the iteration and its log's error line when a child fails.
 OracleIterationResult iterate_oracle(const OracleIterationRequest& request);
 

@@ -43,7 +43,11 @@ void must_be_file(const char* flag, const std::string& path) {
   if (!fs::is_regular_file(path)) throw InputError(std::string(flag) + ": file not found: " + path);
 }
 
-bool needs_baseline(const std::string& v) { return v == "baseline" || v == "fused"; }
+// Variant names are compared through the one table (predictor/online_chain.hpp).
+bool is_variant(const std::string& name, OnlineVariant v) { return parse_online_variant(name) == v; }
+bool needs_baseline(const std::string& v) {
+  return is_variant(v, OnlineVariant::baseline) || is_variant(v, OnlineVariant::fused);
+}
 
 // What the runs were made from; a rerun into the same folder must agree on it
 // (scenario hashes compared for the scenarios both name).
@@ -51,12 +55,15 @@ Json study_inputs(const StudyRequest& r, const StudyPlan& p) {
   Json scen = Json::object();
   for (std::size_t i = 0; i < p.scenario_names.size(); ++i) scen[p.scenario_names[i]] = sha256_file(p.scenario_files[i]);
   auto file_hash = [](const std::string& f) { return f.empty() ? Json(nullptr) : Json(sha256_file(f)); };
-  return Json{{"config_hash", p.config_hash},
+  Json inputs{{"config_hash", p.config_hash},
               {"baseline_checkpoint_sha256", file_hash(r.baseline_checkpoint)},
               {"fusion_checkpoint_sha256", file_hash(r.fusion_checkpoint)},
               {"external_command", r.external_command.empty() ? Json(nullptr) : Json(r.external_command)},
               {"duration", r.duration ? Json(*r.duration) : Json(nullptr)},
               {"scenarios_sha256", scen}};
+  // Only when given: studies on the built-in harness settings keep their manifest.
+  if (!r.sim_config_file.empty()) inputs["sim_config_hash"] = sha256_hex(dump_json(sim_config_to_json(p.sim)));
+  return inputs;
 }
 
 void check_same_inputs(const std::string& dir, const Json& now) {
@@ -153,7 +160,8 @@ StudyPlan plan_study(const StudyRequest& r) {
     p.variants.push_back(v);
   }
   const bool any_baseline = std::any_of(p.variants.begin(), p.variants.end(), needs_baseline);
-  const bool any_fused = seen.count("fused") > 0, any_external = seen.count("external") > 0;
+  const bool any_fused = seen.count(to_string(OnlineVariant::fused)) > 0;
+  const bool any_external = seen.count(to_string(OnlineVariant::external)) > 0;
   if (any_baseline && r.baseline_checkpoint.empty()) {
     throw InputError("--baseline-checkpoint: the variants baseline and fused need the context_net checkpoint "
                      "(trajfuse train-baseline)");
@@ -192,6 +200,10 @@ StudyPlan plan_study(const StudyRequest& r) {
   }
   if (!r.config_file.empty()) must_be_file("--config", r.config_file);
   p.config = load_closed_loop_config(r.config_file);
+  if (!r.sim_config_file.empty()) {
+    must_be_file("--sim-config", r.sim_config_file);
+    p.sim = load_sim_config(r.sim_config_file);
+  }
   p.config_hash = sha256_hex(dump_json(closed_loop_config_to_json(p.config)));
 
   const EvalConfig eval_defaults;
@@ -213,9 +225,12 @@ StudyPlan plan_study(const StudyRequest& r) {
         run.argv = {exe, "closed-loop", "--scenario", run.scenario_file, "--seeds", std::to_string(seed),
                     "--predictor", v, "--out", run.dir};
         if (!r.config_file.empty()) run.argv.insert(run.argv.end(), {"--config", absolute(r.config_file)});
+        if (!r.sim_config_file.empty()) {
+          run.argv.insert(run.argv.end(), {"--sim-config", absolute(r.sim_config_file)});
+        }
         if (needs_baseline(v)) run.argv.insert(run.argv.end(), {"--baseline-checkpoint", absolute(r.baseline_checkpoint)});
-        if (v == "fused") run.argv.insert(run.argv.end(), {"--fusion-checkpoint", absolute(r.fusion_checkpoint)});
-        if (v == "external") run.argv.insert(run.argv.end(), {"--external", r.external_command});
+        if (is_variant(v, OnlineVariant::fused)) run.argv.insert(run.argv.end(), {"--fusion-checkpoint", absolute(r.fusion_checkpoint)});
+        if (is_variant(v, OnlineVariant::external)) run.argv.insert(run.argv.end(), {"--external", r.external_command});
         if (!r.cache_dir.empty()) run.argv.insert(run.argv.end(), {"--cache-dir", absolute(r.cache_dir)});
         if (r.duration) run.argv.insert(run.argv.end(), {"--duration", format_double(*r.duration)});
         p.runs.push_back(std::move(run));
@@ -227,35 +242,14 @@ StudyPlan plan_study(const StudyRequest& r) {
 
 bool is_single_run(const StudyPlan& plan) { return plan.runs.size() == 1; }
 
-StudyOutcome run_study(const StudyRequest& request, const StudyPlan& plan) {
-  const auto t0 = Clock::now();
-  StudyOutcome out;
-  out.planned = static_cast<int>(plan.runs.size());
-  const fs::path root = fs::absolute(request.out_dir).lexically_normal();
-  std::error_code ec;
-  fs::create_directories(root, ec);
-  if (!fs::is_directory(root)) throw InputError("--out " + request.out_dir + ": cannot create the folder: " + ec.message());
-  const Json inputs = study_inputs(request, plan);
-  check_same_inputs(root.string(), inputs);
-  // The study is changing: its old manifest must not vouch for it meanwhile.
-  fs::remove(root / "manifest.json", ec);
-  write_text_file_atomic((root / kInputsFile).string(), inputs.dump(2) + "\n");
+namespace {
 
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    if (run_is_complete(plan.runs[i].dir, plan.runs[i].key)) {
-      ++out.reused;
-    } else {
-      todo.push_back(i);
-    }
-  }
-  if (request.progress && out.reused > 0) {
-    request.progress(std::to_string(out.reused) + " of " + std::to_string(out.planned) +
-                     " runs already finished, kept");
-  }
-
+// Runs plan.runs[todo[k]] as child processes, request.jobs at a time; the
+// seconds each took go to `seconds`, and what failed (with the command that
+// reruns it) to the returned list, both indexed like plan.runs.
+std::vector<std::string> run_pending(const StudyRequest& request, const StudyPlan& plan,
+                                     const std::vector<std::size_t>& todo, std::vector<double>& seconds) {
   // N workers take the next run; each run is a child process writing its own folder.
-  std::vector<double> seconds(plan.runs.size(), 0.0);
   std::vector<std::string> failure(plan.runs.size());
   std::atomic<std::size_t> next{0};
   std::mutex mu;
@@ -298,6 +292,75 @@ StudyOutcome run_study(const StudyRequest& request, const StudyPlan& plan) {
   std::vector<std::thread> pool;
   for (std::size_t w = 0; w < n_workers; ++w) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  return failure;
+}
+
+void write_study_manifest(const fs::path& root, const StudyRequest& request, const StudyPlan& plan,
+                          const Json& inputs, const std::vector<bool>& complete, const StudyAggregate& agg,
+                          const std::string& sumo_version, const std::vector<std::string>& written) {
+  Json m;
+  m["format"] = kClosedLoopStudyManifestFormat;
+  Json scen = Json::array();
+  for (std::size_t i = 0; i < plan.scenario_names.size(); ++i) {
+    scen.push_back({{"name", plan.scenario_names[i]}, {"file", plan.scenario_files[i]},
+                    {"sha256", inputs["scenarios_sha256"][plan.scenario_names[i]]}});
+  }
+  m["scenarios"] = scen;
+  m["seeds"] = plan.seeds;
+  m["variants"] = plan.variants;
+  m["inputs"] = inputs;
+  m["provenance"] = {{"trajfuse_version", kVersion},
+                     {"git_commit", kGitCommit},
+                     {"build_type", kBuildType},
+                     {"config_hash", plan.config_hash},
+                     {"config_file", request.config_file.empty() ? std::string() : absolute(request.config_file)}};
+  m["sumo_version"] = sumo_version;
+  m["bootstrap"] = {{"resamples", plan.bootstrap_resamples},
+                    {"seed", plan.bootstrap_seed},
+                    {"confidence", plan.bootstrap_confidence}};
+  Json runs = Json::array();
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    runs.push_back({{"run", run_label(plan.runs[i].key)},
+                    {"path", fs::relative(plan.runs[i].dir, root).string()},
+                    {"complete", static_cast<bool>(complete[i])}});
+  }
+  m["runs"] = runs;
+  m["failed_runs"] = agg.failed_runs;
+  m["files"] = written;
+  write_text_file_atomic((root / "manifest.json").string(), m.dump(2) + "\n");
+}
+
+}  // namespace
+
+StudyOutcome run_study(const StudyRequest& request, const StudyPlan& plan) {
+  const auto t0 = Clock::now();
+  StudyOutcome out;
+  out.planned = static_cast<int>(plan.runs.size());
+  const fs::path root = fs::absolute(request.out_dir).lexically_normal();
+  std::error_code ec;
+  fs::create_directories(root, ec);
+  if (!fs::is_directory(root)) throw InputError("--out " + request.out_dir + ": cannot create the folder: " + ec.message());
+  const Json inputs = study_inputs(request, plan);
+  check_same_inputs(root.string(), inputs);
+  // The study is changing: its old manifest must not vouch for it meanwhile.
+  fs::remove(root / "manifest.json", ec);
+  write_text_file_atomic((root / kInputsFile).string(), inputs.dump(2) + "\n");
+
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    if (run_is_complete(plan.runs[i].dir, plan.runs[i].key)) {
+      ++out.reused;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  if (request.progress && out.reused > 0) {
+    request.progress(std::to_string(out.reused) + " of " + std::to_string(out.planned) +
+                     " runs already finished, kept");
+  }
+
+  std::vector<double> seconds(plan.runs.size(), 0.0);
+  std::vector<std::string> failure = run_pending(request, plan, todo, seconds);
   out.ran = static_cast<int>(todo.size());
 
   // Aggregate every finished run; anything else is named and left out.
@@ -350,36 +413,7 @@ StudyOutcome run_study(const StudyRequest& request, const StudyPlan& plan) {
   out.written.push_back("timing.json");
   out.written.push_back(kInputsFile);
 
-  Json m;
-  m["format"] = kClosedLoopStudyManifestFormat;
-  Json scen = Json::array();
-  for (std::size_t i = 0; i < plan.scenario_names.size(); ++i) {
-    scen.push_back({{"name", plan.scenario_names[i]}, {"file", plan.scenario_files[i]},
-                    {"sha256", inputs["scenarios_sha256"][plan.scenario_names[i]]}});
-  }
-  m["scenarios"] = scen;
-  m["seeds"] = plan.seeds;
-  m["variants"] = plan.variants;
-  m["inputs"] = inputs;
-  m["provenance"] = {{"trajfuse_version", kVersion},
-                     {"git_commit", kGitCommit},
-                     {"build_type", kBuildType},
-                     {"config_hash", plan.config_hash},
-                     {"config_file", request.config_file.empty() ? std::string() : absolute(request.config_file)}};
-  m["sumo_version"] = sumo_version;
-  m["bootstrap"] = {{"resamples", plan.bootstrap_resamples},
-                    {"seed", plan.bootstrap_seed},
-                    {"confidence", plan.bootstrap_confidence}};
-  Json runs = Json::array();
-  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    runs.push_back({{"run", run_label(plan.runs[i].key)},
-                    {"path", fs::relative(plan.runs[i].dir, root).string()},
-                    {"complete", static_cast<bool>(complete[i])}});
-  }
-  m["runs"] = runs;
-  m["failed_runs"] = agg.failed_runs;
-  m["files"] = out.written;
-  write_text_file_atomic((root / "manifest.json").string(), m.dump(2) + "\n");
+  write_study_manifest(root, request, plan, inputs, complete, agg, sumo_version, out.written);
   out.written.push_back("manifest.json");
   return out;
 }

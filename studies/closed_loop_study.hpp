@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "closedloop/closed_loop_config.hpp"
+#include "scenario/sim_config.hpp"
 #include "studies/closed_loop_study_runs.hpp"
 
 namespace trajfuse::sim {
@@ -25,6 +26,7 @@ struct StudyRequest {
   std::string out_dir;
   int jobs = 1;
   std::string config_file;             // configs/closed_loop.yaml layout; "" = built-in defaults
+  std::string sim_config_file;         // configs/sim.yaml layout; "" = built-in defaults (passed on)
   std::string baseline_checkpoint;     // baseline, fused: context_net checkpoint
   std::string fusion_checkpoint;       // fused
   std::string external_command;        // external
@@ -55,6 +57,7 @@ struct StudyPlan {
   std::vector<std::uint64_t> seeds;
   std::vector<std::string> variants;
   ClosedLoopConfig config;
+  SimConfig sim;                            // the harness settings of every run
   std::string config_hash;                  // sha256 of the resolved closed-loop config
   std::vector<PlannedRun> runs;             // scenario, variant, seed order
   int bootstrap_resamples = 0;

@@ -1,6 +1,5 @@
 #include "studies/closed_loop_study_runs.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +8,7 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "closedloop/closed_loop.hpp"
+#include "formats/csv.hpp"
 
 namespace trajfuse::sim {
 
@@ -16,31 +16,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::string run_label(const RunKey& k) { return k.scenario + "/" + k.variant + "/seed-" + std::to_string(k.seed); }
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back().push_back('"');
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back().push_back(c);
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back().push_back(c);
-    }
-  }
-  return fields;
-}
 
 namespace {
 
@@ -50,82 +25,6 @@ std::string manifest_scenario(const json& m) {
   if (s.is_string()) return s.get<std::string>();
   return s.at("name").get<std::string>();
 }
-
-// A CSV file read by header name, so column order is not assumed.
-class CsvTable {
- public:
-  CsvTable(const std::string& path, const std::vector<std::string>& required) : path_(path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path + ": cannot read the file");
-    std::string line;
-    int number = 0;
-    if (!std::getline(in, line)) throw InputError(path + ":1: missing the header line");
-    ++number;
-    strip_cr(line);
-    header_ = split_csv_line(line);
-    for (const auto& name : required) {
-      bool found = false;
-      for (std::size_t i = 0; i < header_.size(); ++i) {
-        if (header_[i] == name) {
-          columns_[name] = i;
-          found = true;
-        }
-      }
-      if (!found) throw InputError(path + ":1: the header has no column '" + name + "'");
-    }
-    while (std::getline(in, line)) {
-      ++number;
-      strip_cr(line);
-      if (line.empty()) continue;
-      auto fields = split_csv_line(line);
-      if (fields.size() != header_.size()) {
-        throw InputError(path + ":" + std::to_string(number) + ": " + std::to_string(fields.size()) +
-                         " fields, the header has " + std::to_string(header_.size()));
-      }
-      rows_.push_back(std::move(fields));
-      lines_.push_back(number);
-    }
-  }
-  std::size_t size() const { return rows_.size(); }
-  const std::string& text(std::size_t row, const std::string& column) const {
-    return rows_[row][columns_.at(column)];
-  }
-  double number(std::size_t row, const std::string& column) const {
-    const std::string& s = text(row, column);
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) bad(row, column, s, "a number");
-    return v;
-  }
-  int integer(std::size_t row, const std::string& column) const {
-    const std::string& s = text(row, column);
-    int v = 0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size()) bad(row, column, s, "an integer");
-    return v;
-  }
-  bool flag(std::size_t row, const std::string& column) const {
-    const std::string& s = text(row, column);
-    if (s == "1" || s == "true") return true;
-    if (s == "0" || s == "false") return false;
-    bad(row, column, s, "0/1 or true/false");
-  }
-
- private:
-  static void strip_cr(std::string& line) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-  }
-  [[noreturn]] void bad(std::size_t row, const std::string& column, const std::string& token,
-                        const std::string& expected) const {
-    throw InputError(path_ + ":" + std::to_string(lines_[row]) + ": column '" + column + "': '" + token +
-                     "' is not " + expected);
-  }
-  std::string path_;
-  std::vector<std::string> header_;
-  std::map<std::string, std::size_t> columns_;
-  std::vector<std::vector<std::string>> rows_;
-  std::vector<int> lines_;
-};
 
 std::optional<double> optional_number(const json& j, const char* key) {
   if (!j.contains(key) || j.at(key).is_null()) return std::nullopt;
@@ -205,7 +104,7 @@ RunRecord read_run_folder(const std::string& dir) {
   const CsvTable col((d / "collisions.csv").string(),
                      {"t", "collider", "victim", "type", "lane", "pos", "involves_ego"});
   for (std::size_t i = 0; i < col.size(); ++i) {
-    RunCollision c;
+    CollisionRow c;
     c.t = col.number(i, "t");
     c.collider = col.text(i, "collider");
     c.victim = col.text(i, "victim");

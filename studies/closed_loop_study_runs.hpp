@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "closedloop/closed_loop_output.hpp"
+
 namespace trajfuse::sim {
 
 // What one run is: the study's unit of work and of resuming.
@@ -49,19 +51,11 @@ struct RunTick {
   bool warning = false;
 };
 
-// One row of collisions.csv.
-struct RunCollision {
-  double t = 0.0;
-  std::string collider, victim, type, lane;
-  double pos = 0.0;
-  bool involves_ego = false;
-};
-
 struct RunRecord {
   std::string dir;
   RunMetrics metrics;
   std::vector<RunTick> ticks;            // in file order
-  std::vector<RunCollision> collisions;  // in file order
+  std::vector<CollisionRow> collisions;  // collisions.csv, in file order
   std::set<std::string> egos;            // ego ids seen in ego.csv
 };
 
@@ -72,8 +66,5 @@ bool run_is_complete(const std::string& dir, const RunKey& expected);
 // Reads a complete run folder. Throws InputError naming the file (and line and
 // column for CSV) at fault; a missing manifest is an error too.
 RunRecord read_run_folder(const std::string& dir);
-
-// CSV helpers shared with the report: RFC 4180 fields of one line.
-std::vector<std::string> split_csv_line(const std::string& line);
 
 }  // namespace trajfuse::sim

@@ -8,6 +8,8 @@
 #include <tuple>
 #include <utility>
 
+#include "predictor/online_chain.hpp"
+
 namespace trajfuse::sim {
 
 using Json = nlohmann::ordered_json;
@@ -129,7 +131,7 @@ std::vector<StudyEvent> run_events(const RunRecord& run, const WarningMetrics& s
   // collision is at most warn_ttc old; lead time from that warning run's start.
   const auto pairs = ticks_by_pair(run);
   auto warned = [&](std::size_t i) { return is_warning(run.ticks[i].predicted_step, tick, warnings); };
-  for (const RunCollision& c : run.collisions) {
+  for (const CollisionRow& c : run.collisions) {
     const bool collider_is_ego = run.egos.count(c.collider) > 0;
     const bool victim_is_ego = run.egos.count(c.victim) > 0;
     if (!c.involves_ego && !collider_is_ego && !victim_is_ego) {
@@ -247,20 +249,22 @@ StudyAggregate aggregate_study(const std::vector<RunRecord>& runs, const std::ve
     }
     return nullptr;
   };
+  // The names from the one variant table (predictor/online_chain.hpp).
+  const std::string fused_name = to_string(OnlineVariant::fused);
   for (const auto& sc : scenarios) {
-    const VariantSummary* fused = find(sc, "fused");
+    const VariantSummary* fused = find(sc, fused_name);
     if (!fused) continue;
-    for (const char* ref_name : {"baseline", "cv"}) {
+    for (const std::string& ref_name : {to_string(OnlineVariant::baseline), to_string(OnlineVariant::cv)}) {
       const VariantSummary* ref = find(sc, ref_name);
       if (!ref) continue;
       PairedComparison c;
       c.scenario = sc;
-      c.variant = "fused";
+      c.variant = fused_name;
       c.reference = ref_name;
       std::vector<double> ca, cb, ha, hb, da, db;
       for (std::uint64_t seed : fused->seeds) {
         if (!std::binary_search(ref->seeds.begin(), ref->seeds.end(), seed)) continue;
-        const RunMetrics& mf = by_key.at({sc, "fused", seed})->metrics;
+        const RunMetrics& mf = by_key.at({sc, fused_name, seed})->metrics;
         const RunMetrics& mr = by_key.at({sc, ref_name, seed})->metrics;
         c.seeds.push_back(seed);
         ca.push_back(static_cast<double>(mf.collisions));

@@ -348,5 +348,24 @@ TEST(ClosedLoop, AScriptedEgoSpeedOrAnOracleTruthForAnotherVariantIsABadRequest)
   EXPECT_FALSE(std::filesystem::exists(dir.file("b/manifest.json")));
 }
 
+
+TEST(ClosedLoop, TheRunUsesTheGivenSimConfig) {
+  TempDir dir;
+  // A lane map of 40 m instead of the built-in 50 m: the run's resolved settings say so.
+  test::write_file(dir.file("sim.yaml"), "map:\n  range: 40.0\n");
+  const auto r = closed_loop(test::scenario_file("conflict_highway_brake"), 1, "cv", dir.file("run"), 1.0,
+                             "--sim-config " + dir.file("sim.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto man = read_json_file(dir.file("run/manifest.json"));
+  EXPECT_EQ(man["resolved"]["sim"]["map"]["range"].get<double>(), 40.0);
+  EXPECT_EQ(man["provenance"]["sim_config_file"], dir.file("sim.yaml"));
+  // Samples 1 s apart cannot be the 0.5 s tick's: the file is read, and refused.
+  test::write_file(dir.file("slow.yaml"), "windows:\n  dt: 1.0\n  stride: 1.0\n");
+  const auto bad = closed_loop(test::scenario_file("conflict_highway_brake"), 1, "cv", dir.file("bad"), 1.0,
+                               "--sim-config " + dir.file("slow.yaml"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("the samples' dt (1 s)"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace trajfuse::sim

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "predictor/errors.hpp"
 #include "tests/support/sim_test_support.hpp"
@@ -59,6 +61,60 @@ TEST(RecordedFutures, MaxForecastErrorIsTheLargestDistanceToWhatHappened) {
 TEST(RecordedFutures, AFolderWithoutTracksIsAnInputError) {
   test::TempDir dir;
   EXPECT_THROW(RecordedFutures::read(dir.path().string()), InputError);
+}
+
+
+// A stand-in for `trajfuse closed-loop`: writes OUT/metrics.json with the
+// forecast error of iteration k (the folder's name): 0.5, 0.01, then 0.
+const char* kFakeRun = R"(
+while [ $# -gt 0 ]; do if [ "$1" = --out ]; then out=$2; fi; shift; done
+mkdir -p "$out"
+case $(basename "$out") in 0) e=null;; 1) e=0.5;; 2) e=0.01;; *) e=0;; esac
+printf '{"oracle_max_error_m": %s}\n' "$e" > "$out/metrics.json"
+)";
+
+OracleIterationRequest fake_request(const std::string& work_dir, int max_iterations) {
+  OracleIterationRequest r;
+  r.base_argv = {"/bin/sh", "-c", kFakeRun, "sh"};
+  r.work_dir = work_dir;
+  r.max_iterations = max_iterations;
+  return r;
+}
+
+TEST(OracleFixedPoint, IteratesUntilTheForecastErrorIsWithinToleranceAndKeepsOnlyTheLastRun) {
+  test::TempDir dir;
+  const std::string work = (dir.path() / "oracle_iterations").string();
+  std::filesystem::create_directories(work + "/7");  // a stale folder of an earlier fixed point
+  const OracleIterationResult r = iterate_oracle(fake_request(work, 10));
+  // Errors 0.5, 0.01, 0: the third oracle run is within 1e-3.
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 3);
+  EXPECT_EQ(r.error_m, 0.0);
+  EXPECT_EQ(r.last_dir, work + "/3");
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(work)) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"3"});
+}
+
+TEST(OracleFixedPoint, StopsAtTheIterationLimitWithoutConverging) {
+  test::TempDir dir;
+  const OracleIterationResult r = iterate_oracle(fake_request((dir.path() / "w").string(), 2));
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.iterations, 2);
+  EXPECT_EQ(r.error_m, 0.01);
+  EXPECT_EQ(r.last_dir, (dir.path() / "w" / "2").string());
+}
+
+TEST(OracleFixedPoint, AFailingIterationIsARuntimeFailureNamingIt) {
+  test::TempDir dir;
+  OracleIterationRequest r = fake_request((dir.path() / "w").string(), 3);
+  r.base_argv = {"/bin/sh", "-c", "echo 'Error: no such scenario'; exit 2", "sh"};
+  try {
+    iterate_oracle(r);
+    FAIL() << "expected RuntimeFailure";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("oracle iteration 0 failed (exit 2)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -296,10 +296,5 @@ TEST(ClosedLoopStudyRuns, AMalformedTickNamesFileLineAndColumn) {
   }
 }
 
-TEST(ClosedLoopStudyRuns, CsvFieldsHonourQuotes) {
-  EXPECT_EQ(split_csv_line("a,\"b,c\",\"d\"\"e\","),
-            (std::vector<std::string>{"a", "b,c", "d\"e", ""}));
-}
-
 }  // namespace
 }  // namespace trajfuse::sim
