@@ -30,6 +30,9 @@ ClosedLoopConfig from_node(const YAML::Node& node, const std::string& name) {
     p.read("stop_margin", pl.stop_margin);
     p.read("lookahead_path", pl.lookahead_path);
     p.read("check_substeps", pl.check_substeps);
+    p.read("signal_passed_margin", pl.signal_passed_margin);
+    p.read("stand_distance", pl.stand_distance);
+    p.read("signal_brake_fraction", pl.signal_brake_fraction);
     p.finish();
   }
   root.read("tick", c.tick);
@@ -73,6 +76,11 @@ void PlannerConfig::validate(const std::string& where) const {
   if (!(stop_margin >= 0)) bad("stop_margin", "must be >= 0");
   if (!(lookahead_path > 0)) bad("lookahead_path", "must be positive");
   if (check_substeps < 1 || check_substeps > 50) bad("check_substeps", "must be between 1 and 50");
+  if (!(signal_passed_margin >= 0)) bad("signal_passed_margin", "must be >= 0");
+  if (!(stand_distance >= 0)) bad("stand_distance", "must be >= 0");
+  if (!(signal_brake_fraction > 0 && signal_brake_fraction <= 1)) {
+    bad("signal_brake_fraction", "must be in (0, 1] (a fraction of planner.comfort_decel)");
+  }
 }
 
 void ClosedLoopConfig::validate(const std::string& where) const {
@@ -109,7 +117,9 @@ nlohmann::ordered_json closed_loop_config_to_json(const ClosedLoopConfig& c) {
                   {"max_accel", p.max_accel},         {"comfort_decel", p.comfort_decel},
                   {"emergency_decel", p.emergency_decel}, {"accel_set", p.accel_set},
                   {"horizon", p.horizon},             {"stop_margin", p.stop_margin},
-                  {"lookahead_path", p.lookahead_path}, {"check_substeps", p.check_substeps}};
+                  {"lookahead_path", p.lookahead_path}, {"check_substeps", p.check_substeps},
+                  {"signal_passed_margin", p.signal_passed_margin}, {"stand_distance", p.stand_distance},
+                  {"signal_brake_fraction", p.signal_brake_fraction}};
   j["tick"] = c.tick;
   j["control_step"] = c.control_step;
   j["hard_brake_threshold"] = c.hard_brake_threshold;

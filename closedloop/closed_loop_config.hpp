@@ -33,6 +33,15 @@ struct PlannerConfig {
   // so a check at the ticks alone can pass a plan that runs into it.
   // Warnings keep method.md 10's rule (the ticks). 1 = ticks only.
   int check_substeps = 5;
+  // Signal stops (the nominal law): a stop line more than signal_passed_margin
+  // behind the ego's front has been passed and is not stopped for; within
+  // stand_distance of its stop point the ego stands (brakes to 0 in one
+  // control step, at most emergency_decel); farther away it brakes at the
+  // constant v^2 / 2d once that reaches signal_brake_fraction x comfort_decel
+  // (before that, braking would only creep up to the line).
+  double signal_passed_margin = 0.5;  // m
+  double stand_distance = 0.2;        // m
+  double signal_brake_fraction = 0.5; // of comfort_decel
   void validate(const std::string& where) const;
 };
 

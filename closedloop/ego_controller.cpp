@@ -55,15 +55,15 @@ double EgoController::nominal_accel(double v, const EgoSituation& s, double trav
     const bool red = st == 'r' || st == 'R' || st == 'u';
     // A yellow is stopped for only when that is still comfortable (as drivers do).
     const bool yellow = (st == 'y' || st == 'Y') && v * v <= 2.0 * p_.comfort_decel * std::max(d, 0.0);
-    if ((red || yellow) && s.signal.distance - travelled > -0.5) {
+    if ((red || yellow) && s.signal.distance - travelled > -p_.signal_passed_margin) {
       double a_stop;
-      if (d <= 0.2) {
+      if (d <= p_.stand_distance) {
         a_stop = -std::min(v / control_step_, p_.emergency_decel);  // at the line: stand
       } else {
         // Constant deceleration to stand at the line, once it is worth braking
-        // for (half the comfortable deceleration), never beyond the emergency one.
+        // for (a fraction of the comfortable deceleration), never beyond the emergency one.
         const double required = v * v / (2.0 * d);
-        a_stop = required >= 0.5 * p_.comfort_decel ? -std::min(required, p_.emergency_decel) : a;
+        a_stop = required >= p_.signal_brake_fraction * p_.comfort_decel ? -std::min(required, p_.emergency_decel) : a;
       }
       if (a_stop < a) {
         a = a_stop;

@@ -11,6 +11,9 @@ planner:
   stop_margin: 1.0          # m short of a stop line
   lookahead_path: 150.0     # m of route lanes ahead the plan may use
   check_substeps: 5         # plan checks per tick, interpolated (warnings use the ticks, method.md 10)
+  signal_passed_margin: 0.5 # m: a stop line this far behind the front is passed, not stopped for
+  stand_distance: 0.2       # m from the stop point within which the ego stands (stops in one control step)
+  signal_brake_fraction: 0.5  # x comfort_decel: a signal stop brakes once v^2/2d reaches this
 tick: 0.5                   # s between predictions and plans
 control_step: 0.1           # s between speed commands
 hard_brake_threshold: -4.0  # m/s^2

@@ -150,6 +150,41 @@ TEST(EgoController, PlanFollowsTheRouteAroundACorner) {
   EXPECT_NEAR(h, M_PI / 2, 1e-12);
 }
 
+TEST(EgoController, SignalStopThresholdsComeFromThePlannerConfig) {
+  // Red at 30 m, 10 m/s = desired: d = 30 - 1 = 29 m, v^2 / 2d = 1.724 m/s^2.
+  EgoSituation s = ego_at_origin(10.0);
+  s.signal = {true, 30.0, 'r'};
+  PlannerConfig p = planner(10.0);
+  bool stopping = false;
+  // 1.724 >= 0.5 x 3 = 1.5: brakes at the default fraction.
+  EXPECT_NEAR(EgoController(p, WarningConfig{}, 0.5, 0.1).nominal_accel(10.0, s, 0.0, &stopping), -100.0 / 58.0, 1e-12);
+  EXPECT_TRUE(stopping);
+  // 1.724 < 0.6 x 3 = 1.8: not yet worth braking, speed tracking (0 at the desired speed).
+  p.signal_brake_fraction = 0.6;
+  EXPECT_EQ(EgoController(p, WarningConfig{}, 0.5, 0.1).nominal_accel(10.0, s, 0.0, &stopping), 0.0);
+  EXPECT_FALSE(stopping);
+
+  // 1 m/s, the line 1.5 m ahead: d = 0.5 m. Outside the default 0.2 m stand
+  // distance: 1 / (2 x 0.5) = 1 < 1.5, no braking; tracking gives min(1 x 9, 2) = 2.
+  // Within a 0.6 m stand distance the ego stands: -min(1 / 0.1, 8) = -8.
+  PlannerConfig q = planner(10.0);
+  s.speed = 1.0;
+  s.signal = {true, 1.5, 'r'};
+  EXPECT_EQ(EgoController(q, WarningConfig{}, 0.5, 0.1).nominal_accel(1.0, s, 0.0), 2.0);
+  q.stand_distance = 0.6;
+  EXPECT_EQ(EgoController(q, WarningConfig{}, 0.5, 0.1).nominal_accel(1.0, s, 0.0), -8.0);
+
+  // The line 0.7 m behind the front: passed for the default 0.5 m margin
+  // (tracking, 0 at 10 m/s); with a 1 m margin still a line to stand at:
+  // -min(10 / 0.1, 8) = -8.
+  PlannerConfig m = planner(10.0);
+  s.speed = 10.0;
+  s.signal = {true, -0.7, 'r'};
+  EXPECT_EQ(EgoController(m, WarningConfig{}, 0.5, 0.1).nominal_accel(10.0, s, 0.0), 0.0);
+  m.signal_passed_margin = 1.0;
+  EXPECT_EQ(EgoController(m, WarningConfig{}, 0.5, 0.1).nominal_accel(10.0, s, 0.0), -8.0);
+}
+
 TEST(ClosedLoopConfig, FileStatesExactlyTheDefaults) {
   // Named objects, not temporaries: g++ 12 -O2 warns (maybe-uninitialized) on the temporaries' vectors.
   const ClosedLoopConfig defaults;
@@ -180,6 +215,8 @@ TEST(ClosedLoopConfig, UnknownKeyAndBadValuesAreErrorsNamingTheKey) {
   EXPECT_NE(error_of("tick: 0.25\ncontrol_step: 0.1\n").find("'tick'"), std::string::npos);
   EXPECT_NE(error_of("planner: {accel_set: [-12]}\n").find("planner.accel_set"), std::string::npos);
   EXPECT_NE(error_of("warnings: {warn_ttc: -1}\n").find("warn_ttc"), std::string::npos);
+  EXPECT_NE(error_of("planner: {signal_brake_fraction: 1.5}\n").find("planner.signal_brake_fraction"),
+            std::string::npos);
 }
 
 }  // namespace
