@@ -43,7 +43,7 @@ int run_fuse(const FuseOptions& opt) {
   contexts.reserve(samples.size());
   for (const auto& s : samples) {
     histories.emplace_back(s.history);
-    contexts.push_back(AgentContext{s.length, s.neighbors});
+    contexts.push_back(agent_context(s));
   }
   std::vector<FusionResult> results(samples.size());
   try {

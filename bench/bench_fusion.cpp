@@ -5,6 +5,8 @@
 // tests/predictor/test_fusion_synthetic.hpp.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "predictor/fusion_data.hpp"
 #include "predictor/fusion_pipeline.hpp"
 #include "predictor/fusion_training.hpp"
@@ -92,6 +94,76 @@ void BM_FuseBatch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_FuseBatch)->Arg(32)->Arg(256);
+
+// The extended variant (docs/fusion.md "Variants"; the default of
+// configs/fusion.yaml): 106 inputs (the leader block), the standstill gate,
+// and one leader 20 m ahead of every agent, so the leader search runs.
+FusionModel extended_inference_model() {
+  FusionModel model;
+  model.fusion.variant = FusionVariant::kExtended;
+  const TrainingData& data = training_data();
+  model.stats = FeatureStats::compute(data.train.features, model.fusion.std_floor);
+  const int length = model.layout().length();
+  model.stats.mean.resize(static_cast<std::size_t>(length), 0.0);
+  model.stats.std.resize(static_cast<std::size_t>(length), 1.0);
+  model.network = DenseNetwork<double>({length, 128, 128, 6});
+  model.network.initialize(7);
+  return model;
+}
+
+std::vector<Neighbor> leader_ahead(const Sample& s) {
+  const auto& h = s.history;
+  const Point2 d = h.back() - h[h.size() - 2];
+  const double heading = std::atan2(d.y(), d.x());
+  Neighbor n;
+  for (const Point2& p : h) n.history.push_back(p + 4.0 * d);  // four steps (12 to 28 m) ahead
+  n.heading = heading;
+  n.speed = d.norm() / 0.5;
+  n.length = 4.5;
+  return {n};
+}
+
+// Arg: agents per call.
+void BM_FuseBatchExtended(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  test::SyntheticSet set = test::make_synthetic_set("bench", static_cast<int>(n), 3);
+  FusionPipeline pipeline(extended_inference_model());
+  std::vector<HistoryView> histories;
+  std::vector<const Trajectory*> baselines;
+  std::vector<std::vector<Neighbor>> neighbours;
+  std::vector<AgentContext> contexts;
+  for (std::size_t i = 0; i < n; ++i) neighbours.push_back(leader_ahead(set.samples[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    histories.emplace_back(set.samples[i].history);
+    baselines.push_back(&set.baselines[i].most_probable());
+    contexts.push_back(AgentContext{4.5, neighbours[i], {}});
+  }
+  std::vector<FusionResult> out(n);
+  for (auto _ : state) {
+    pipeline.fuse_batch(histories, baselines, out, contexts);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_FuseBatchExtended)->Arg(32)->Arg(256);
+
+// Training of the extended variant at the paper's scale (leader block of
+// zeros-or-values from the synthetic set, no regime balance). Arg: epochs.
+void BM_TrainFusionExtended(benchmark::State& state) {
+  FusionConfig config;
+  config.variant = FusionVariant::kExtended;
+  config.epochs = static_cast<int>(state.range(0));
+  const FeatureBuilder builder = make_feature_builder(PredictorConfig{}, config);
+  static const TrainingData data{dataset(test::make_synthetic_set("train", kPaperTrainSamples, 1), builder),
+                                 dataset(test::make_synthetic_set("heldout", kHeldoutSamples, 2), builder)};
+  for (auto _ : state) {
+    FusionModel model = train_fusion(PredictorConfig{}, config, data.train, data.heldout);
+    benchmark::DoNotOptimize(model.training.heldout_ade);
+  }
+  state.counters["samples_per_s"] = benchmark::Counter(
+      static_cast<double>(kPaperTrainSamples) * config.epochs, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_TrainFusionExtended)->Arg(40)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 // The EKF candidates alone, to split the per-agent cost.
 void BM_CandidatesOneAgent(benchmark::State& state) {

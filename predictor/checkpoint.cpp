@@ -20,7 +20,7 @@ std::vector<std::string> candidate_names() {
   return names;
 }
 
-nlohmann::ordered_json layout_to_json(const FeatureLayout& l) {
+nlohmann::ordered_json layout_to_json(const FeatureLayout& l, const FusionConfig& fusion) {
   nlohmann::ordered_json blocks = nlohmann::ordered_json::array();
   auto add = [&](const std::string& name, int offset, int size) {
     blocks.push_back({{"block", name}, {"offset", offset}, {"size", size}});
@@ -33,7 +33,12 @@ nlohmann::ordered_json layout_to_json(const FeatureLayout& l) {
   add("mode_probs", l.probs_offset(), l.modes);
   add("most_probable_mode_onehot", l.onehot_offset(), l.modes);
   add("motion_summary", l.summary_offset(), kMotionSummarySize);
-  if (l.context > 0) add("leader_context", l.context_offset(), l.context);
+  int offset = l.context_offset();
+  if (fusion.leader_context()) {
+    add("leader_context", offset, kLeaderContextSize);
+    offset += kLeaderContextSize;
+  }
+  if (fusion.map_context()) add("map_context", offset, kMapContextSize);
   return blocks;
 }
 
@@ -72,7 +77,7 @@ std::string checkpoint_to_text(const FusionModel& m) {
   features["horizon"] = layout.horizon;
   features["modes"] = layout.modes;
   features["length"] = layout.length();
-  features["layout"] = layout_to_json(layout);
+  features["layout"] = layout_to_json(layout, m.fusion);
   features["mean"] = m.stats.mean;
   features["std"] = m.stats.std;
   j["features"] = std::move(features);

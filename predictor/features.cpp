@@ -35,11 +35,72 @@ FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame fr
 }
 
 FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame,
-                               const LeaderContextConfig& leader)
+                               const LeaderContextConfig* leader, const MapContextConfig* map)
     : FeatureBuilder(predictor, frame) {
-  leader_ = true;
-  leader_config_ = leader;
-  layout_.context = kLeaderContextSize;
+  if (leader) {
+    leader_ = true;
+    leader_config_ = *leader;
+    layout_.context += kLeaderContextSize;
+  }
+  if (map) {
+    map_ = true;
+    map_config_ = *map;
+    layout_.context += kMapContextSize;
+  }
+}
+
+void map_features(const MapContextConfig& c, const Point2& now, double heading, const AgentContext* context,
+                  std::span<double> out) {
+  std::fill(out.begin(), out.end(), 0.0);
+  if (!context) return;
+  const LaneCenterline* lane = nullptr;
+  std::size_t seg = 0;
+  double along_seg = 0.0, best = 0.0;
+  for (const LaneCenterline& l : context->map) {
+    for (std::size_t j = 0; j + 1 < l.points.size(); ++j) {
+      const Point2 d = l.points[j + 1] - l.points[j];
+      const double len2 = d.squaredNorm();
+      if (!(len2 > 0.0)) continue;
+      if (std::abs(wrap_angle(std::atan2(d.y(), d.x()) - heading)) > c.max_heading_difference) continue;
+      const double t = std::clamp((now - l.points[j]).dot(d) / len2, 0.0, 1.0);
+      const double dist = (now - (l.points[j] + t * d)).norm();
+      if (dist <= c.lane_half_width && (!lane || dist < best)) {
+        lane = &l;
+        seg = j;
+        along_seg = t;
+        best = dist;
+      }
+    }
+  }
+  if (!lane) return;
+  const auto& p = lane->points;
+  // Walk from the projection to the end, noting the heading at `lookahead`.
+  double walked = 0.0;
+  double ahead_heading = 0.0;
+  bool heading_set = false;
+  for (std::size_t j = seg; j + 1 < p.size(); ++j) {
+    const Point2 d = p[j + 1] - p[j];
+    const double len = d.norm() * (j == seg ? 1.0 - along_seg : 1.0);
+    if (!heading_set && walked + len >= c.lookahead && d.squaredNorm() > 0.0) {
+      ahead_heading = std::atan2(d.y(), d.x());
+      heading_set = true;
+    }
+    walked += len;
+  }
+  if (!heading_set) {  // the lane ends before `lookahead`: its last segment
+    for (std::size_t j = p.size() - 1; j > seg; --j) {
+      const Point2 d = p[j] - p[j - 1];
+      if (d.squaredNorm() > 0.0) {
+        ahead_heading = std::atan2(d.y(), d.x());
+        break;
+      }
+    }
+  }
+  const bool ends = walked < c.range - c.end_margin;
+  out[0] = 1.0;
+  out[1] = ends ? 1.0 : 0.0;
+  out[2] = ends ? walked : 0.0;
+  out[3] = wrap_angle(ahead_heading - heading);
 }
 
 bool is_standing(HistoryView history, const StandstillGateConfig& gate, double dt) {
@@ -112,10 +173,16 @@ void FeatureBuilder::build(HistoryView history, const Trajectory& baseline, Fusi
     }
   }
   assemble_features(layout_, in.local, in.ekf.mode_probs, in.ekf.motion_summary, features);
+  auto offset = static_cast<std::size_t>(layout_.context_offset());
   if (leader_) {
     leader_features(leader_config_, history.back(), in.ekf.state[UnicycleModel::THETA],
                     in.ekf.state[UnicycleModel::V], generator_.config().dt, context,
-                    features.subspan(static_cast<std::size_t>(layout_.context_offset()), kLeaderContextSize));
+                    features.subspan(offset, kLeaderContextSize));
+    offset += kLeaderContextSize;
+  }
+  if (map_) {
+    map_features(map_config_, history.back(), in.ekf.state[UnicycleModel::THETA], context,
+                 features.subspan(offset, kMapContextSize));
   }
 }
 

@@ -32,7 +32,7 @@ FeatureFrame feature_frame_from_name(const std::string& name);
 struct StandstillGateConfig {
   bool enabled = true;
   double speed = 0.5;  // m/s, the stationary threshold of method.md section 9
-  int steps = 2;       // history steps that must all be slower than `speed`
+  int steps = 1;       // history steps that must all be slower than `speed` (1: v_now of method.md 9)
 };
 
 // The nearest neighbour ahead in the agent's lane (feature frame: x > 0,
@@ -50,14 +50,33 @@ struct LeaderContextConfig {
   double max_required_decel = 10.0;       // m/s^2, clip of the required deceleration
 };
 
+// The agent's own lane from the sample's map (centrelines of the lanes
+// reachable within `range` ahead): the centreline segment nearest to q_now
+// within lane_half_width whose direction is within max_heading_difference of
+// the heading. Features: [found, the lane ends ahead (its centreline stops
+// more than end_margin short of range: a junction, a stop line), distance to
+// that end (0 when it does not end ahead), the lane's heading `lookahead` m
+// further along (or at its end) minus ours]. No lane found: all 0.
+struct MapContextConfig {
+  bool enabled = true;
+  double range = 50.0;                    // m, how far ahead the samples' map reaches
+  double lane_half_width = 1.8;           // m
+  double max_heading_difference = 0.785;  // rad
+  double end_margin = 2.0;                // m
+  double lookahead = 20.0;                // m
+};
+
 inline constexpr int kLeaderContextSize = 7;
+inline constexpr int kMapContextSize = 4;
 
 // What a sample carries beyond the history (extended variant only). A null
 // context, or one without neighbours, is "no leader": flag 0.
 struct AgentContext {
   double length = 0.0;  // the agent's own length, m (0 if unknown)
   std::span<const Neighbor> neighbors;
+  std::span<const LaneCenterline> map;
 };
+inline AgentContext agent_context(const Sample& s) { return AgentContext{s.length, s.neighbors, s.map}; }
 
 // True when each of the last `steps` history steps is shorter than speed * dt.
 bool is_standing(HistoryView history, const StandstillGateConfig& gate, double dt);
@@ -69,12 +88,16 @@ bool is_standing(HistoryView history, const StandstillGateConfig& gate, double d
 void leader_features(const LeaderContextConfig& config, const Point2& now, double heading, double speed,
                      double dt, const AgentContext* context, std::span<double> out);
 
+// The map block (kMapContextSize numbers, MapContextConfig).
+void map_features(const MapContextConfig& config, const Point2& now, double heading, const AgentContext* context,
+                  std::span<double> out);
+
 // Where each block of phi starts, for a horizon T and M EKF modes, plus the
 // optional context blocks of the extended variant at the end.
 struct FeatureLayout {
   int horizon = 6;
   int modes = kNumModes;
-  int context = 0;  // kLeaderContextSize with leader context, else 0
+  int context = 0;  // kLeaderContextSize with leader context + kMapContextSize with map context
 
   int trajectory_size() const { return 2 * horizon; }
   int baseline_offset() const { return 0; }
@@ -120,8 +143,10 @@ struct FusionInputs {
 class FeatureBuilder {
  public:
   FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame);
-  // With the leader block appended (extended variant).
-  FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame, const LeaderContextConfig& leader);
+  // With the leader and/or map blocks appended, in that order (extended
+  // variant; a null config leaves its block out).
+  FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame, const LeaderContextConfig* leader,
+                 const MapContextConfig* map);
 
   // history: config.history finite points; baseline: config.horizon points.
   // Throws InputError otherwise. Fills `inputs` and writes phi into
@@ -139,6 +164,8 @@ class FeatureBuilder {
   FeatureLayout layout_;
   bool leader_ = false;
   LeaderContextConfig leader_config_;
+  bool map_ = false;
+  MapContextConfig map_config_;
 };
 
 // phi from candidates already in the feature frame (C_0..C_M), the mode

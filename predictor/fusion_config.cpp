@@ -22,6 +22,14 @@ void read_extended(YamlMap& root, ExtendedFusionConfig& e) {
   leader.read("min_gap", e.leader.min_gap);
   leader.read("max_required_decel", e.leader.max_required_decel);
   leader.finish();
+  YamlMap map = ext.child("map");
+  map.read("enabled", e.map.enabled);
+  map.read("range", e.map.range);
+  map.read("lane_half_width", e.map.lane_half_width);
+  map.read("max_heading_difference", e.map.max_heading_difference);
+  map.read("end_margin", e.map.end_margin);
+  map.read("lookahead", e.map.lookahead);
+  map.finish();
   ext.read("regime_balance", e.regime_balance);
   ext.finish();
 }
@@ -121,6 +129,13 @@ void FusionConfig::validate(const std::string& where) const {
   }
   if (!(e.leader.min_gap > 0)) bad("extended.leader.min_gap", "must be positive");
   if (!(e.leader.max_required_decel > 0)) bad("extended.leader.max_required_decel", "must be positive");
+  if (!(e.map.range > 0)) bad("extended.map.range", "must be positive");
+  if (!(e.map.lane_half_width > 0)) bad("extended.map.lane_half_width", "must be positive");
+  if (!(e.map.max_heading_difference > 0 && e.map.max_heading_difference <= 3.15)) {
+    bad("extended.map.max_heading_difference", "must be in (0, pi]");
+  }
+  if (!(e.map.end_margin >= 0)) bad("extended.map.end_margin", "must be >= 0");
+  if (!(e.map.lookahead > 0)) bad("extended.map.lookahead", "must be positive");
   if (!(e.regime_balance >= 0 && e.regime_balance <= 1)) bad("extended.regime_balance", "must be in [0, 1]");
 }
 
@@ -169,6 +184,13 @@ nlohmann::ordered_json fusion_config_to_json(const FusionConfig& c) {
         {"max_heading_difference", e.leader.max_heading_difference},
         {"min_gap", e.leader.min_gap},
         {"max_required_decel", e.leader.max_required_decel}}},
+      {"map",
+       {{"enabled", e.map.enabled},
+        {"range", e.map.range},
+        {"lane_half_width", e.map.lane_half_width},
+        {"max_heading_difference", e.map.max_heading_difference},
+        {"end_margin", e.map.end_margin},
+        {"lookahead", e.map.lookahead}}},
       {"regime_balance", e.regime_balance}};
   return j;
 }

@@ -32,6 +32,7 @@ std::string fusion_variant_name(FusionVariant v);
 struct ExtendedFusionConfig {
   StandstillGateConfig standstill_gate;
   LeaderContextConfig leader;
+  MapContextConfig map;
   // Sample weights (N / (R n_r))^regime_balance by the truth-labelled regime
   // of method.md section 9 (the samples' `regime`), normalised to mean 1:
   // 0 = every sample alike (the paper), 1 = every regime alike.
@@ -44,6 +45,7 @@ struct FusionConfig {
   bool is_paper() const { return variant == FusionVariant::kPaper; }
   bool standstill_gate() const { return !is_paper() && extended.standstill_gate.enabled; }
   bool leader_context() const { return !is_paper() && extended.leader.enabled; }
+  bool map_context() const { return !is_paper() && extended.map.enabled; }
   double regime_balance() const { return is_paper() ? 0.0 : extended.regime_balance; }
   // Section 6.
   FeatureFrame frame = FeatureFrame::kHeading;

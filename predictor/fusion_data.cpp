@@ -125,7 +125,7 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
         throw InputError("future has " + std::to_string(s.future.size()) + " points, expected " +
                          std::to_string(layout.horizon));
       }
-      const AgentContext context{s.length, s.neighbors};
+      const AgentContext context = agent_context(s);
       builder.build(s.history, *baselines[i], inputs,
                     {d.features.col(i).data(), static_cast<std::size_t>(layout.length())}, &context);
     } catch (const InputError& e) {

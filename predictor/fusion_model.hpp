@@ -43,15 +43,18 @@ struct FusionModel {
   nlohmann::ordered_json provenance = nlohmann::ordered_json::object();
 
   FeatureLayout layout() const {
-    return FeatureLayout{predictor.horizon, kNumModes, fusion.leader_context() ? kLeaderContextSize : 0};
+    return FeatureLayout{predictor.horizon, kNumModes,
+                         (fusion.leader_context() ? kLeaderContextSize : 0) +
+                             (fusion.map_context() ? kMapContextSize : 0)};
   }
 };
 
 // The feature builder a fusion config asks for (the leader block only in the
 // extended variant with leader context on).
 inline FeatureBuilder make_feature_builder(const PredictorConfig& predictor, const FusionConfig& fusion) {
-  return fusion.leader_context() ? FeatureBuilder(predictor, fusion.frame, fusion.extended.leader)
-                                 : FeatureBuilder(predictor, fusion.frame);
+  if (fusion.is_paper()) return FeatureBuilder(predictor, fusion.frame);
+  return FeatureBuilder(predictor, fusion.frame, fusion.leader_context() ? &fusion.extended.leader : nullptr,
+                        fusion.map_context() ? &fusion.extended.map : nullptr);
 }
 
 }  // namespace trajfuse

@@ -9,9 +9,22 @@
 namespace trajfuse {
 namespace {
 
-TEST(FusionConfig, ShippedFileEqualsTheDefaultsInCode) {
+// The shipped file is the extended variant with every value at its built-in
+// default; the built-in `variant` stays paper (a config without the key, such
+// as the numpy reference test's, is method.md), and `variant: paper` in the
+// file is exactly the built-in paper config.
+TEST(FusionConfig, ShippedFileIsTheExtendedVariantWithTheDefaultsInCode) {
   const FusionConfig file = load_fusion_config(test::source_dir() + "/configs/fusion.yaml");
-  EXPECT_EQ(dump_json(fusion_config_to_json(file)), dump_json(fusion_config_to_json(FusionConfig{})));
+  FusionConfig expected;
+  expected.variant = FusionVariant::kExtended;
+  EXPECT_EQ(dump_json(fusion_config_to_json(file)), dump_json(fusion_config_to_json(expected)));
+  const std::string text = read_text_file(test::source_dir() + "/configs/fusion.yaml");
+  const std::size_t at = text.find("variant: extended\n");
+  ASSERT_NE(at, std::string::npos);
+  std::string paper = text;
+  paper.replace(at, 17, "variant: paper");
+  EXPECT_EQ(dump_json(fusion_config_to_json(fusion_config_from_yaml(paper, "paper.yaml"))),
+            dump_json(fusion_config_to_json(FusionConfig{})));
 }
 
 TEST(FusionConfig, DefaultsAreThoseOfMethodSections7And8) {

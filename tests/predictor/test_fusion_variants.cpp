@@ -36,7 +36,7 @@ Neighbor car(std::vector<Point2> history, double heading, double speed, double l
 
 std::array<double, kLeaderContextSize> leader(const std::vector<Neighbor>& nbs, double own_length = 4.0) {
   std::array<double, kLeaderContextSize> out{};
-  const AgentContext ctx{own_length, nbs};
+  const AgentContext ctx{own_length, nbs, {}};
   leader_features(LeaderContextConfig{}, Point2(35.0, 0.0), 0.0, 10.0, 0.5, &ctx, out);
   return out;
 }
@@ -86,6 +86,48 @@ TEST(LeaderFeatures, RequiredDecelerationIsClippedAndTheGapFloored) {
   const auto f = leader({car({{36.0, 0.0}}, 0.0, 0.0, 0.0)}, 0.0);
   EXPECT_DOUBLE_EQ(f[1], 1.0);
   EXPECT_EQ(f[4], 10.0);
+}
+
+LaneCenterline lane(std::vector<Point2> points) {
+  LaneCenterline l;
+  l.lane = "l";
+  l.points = std::move(points);
+  return l;
+}
+
+std::array<double, kMapContextSize> map_of(const std::vector<LaneCenterline>& lanes) {
+  std::array<double, kMapContextSize> out{};
+  const AgentContext ctx{4.0, {}, lanes};
+  map_features(MapContextConfig{}, Point2(35.0, 0.0), 0.0, &ctx, out);
+  return out;
+}
+
+TEST(MapFeatures, OwnLaneEndAndHeadingAheadByHand) {
+  // Own lane 0.5 m to the left, from x = 31 to 61: 26 m left from x = 35,
+  // short of 50 - 2: it ends ahead; straight, so no heading change.
+  const auto f = map_of({lane({{31.0, 0.5}, {41.0, 0.5}, {61.0, 0.5}}),
+                         lane({{61.0, 0.1}, {31.0, 0.1}}),     // oncoming, nearer: not ours
+                         lane({{31.0, 3.5}, {61.0, 3.5}})});   // next lane
+  EXPECT_EQ(f[0], 1.0);
+  EXPECT_EQ(f[1], 1.0);
+  EXPECT_DOUBLE_EQ(f[2], 26.0);
+  EXPECT_EQ(f[3], 0.0);
+  // A bend: 10 m straight, then 45 degrees; 20 m ahead lies on the second
+  // segment (10 + 14.14 >= 20): heading change pi/4; 24.14 m to the end.
+  const auto g = map_of({lane({{35.0, 0.0}, {45.0, 0.0}, {55.0, 10.0}})});
+  EXPECT_DOUBLE_EQ(g[2], 10.0 + std::sqrt(200.0));
+  EXPECT_NEAR(g[3], kPi / 4, 1e-15);
+  // A lane running on past the map's reach (50 m) does not end ahead.
+  const auto h = map_of({lane({{30.0, 0.0}, {86.0, 0.0}})});
+  EXPECT_EQ(h[0], 1.0);
+  EXPECT_EQ(h[1], 0.0);
+  EXPECT_EQ(h[2], 0.0);
+}
+
+TEST(MapFeatures, NoLaneNearIsAllZero) {
+  for (const auto& f : {map_of({}), map_of({lane({{31.0, 3.5}, {61.0, 3.5}})})}) {
+    for (double x : f) EXPECT_EQ(x, 0.0);
+  }
 }
 
 TEST(StandstillGate, LastStepsSlowerThanTheThreshold) {

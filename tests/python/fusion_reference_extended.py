@@ -83,6 +83,52 @@ def leader_block(cfg, sample, x_hat, dt):
     return out
 
 
+def map_block(cfg, sample, x_hat):
+    """[own lane found, lane ends ahead, distance to its end, lane heading lookahead m on minus ours]."""
+    out = np.zeros(4)
+    q = np.array(sample["history"][-1], dtype=float)
+    th = x_hat[2]
+    best = None
+    for lane in sample.get("map") or []:
+        pts = np.array(lane["centerline"], dtype=float)
+        for j in range(len(pts) - 1):
+            d = pts[j + 1] - pts[j]
+            l2 = float(d @ d)
+            if l2 <= 0:
+                continue
+            if abs(ref.wrap(math.atan2(d[1], d[0]) - th)) > cfg["max_heading_difference"]:
+                continue
+            t = min(max(float((q - pts[j]) @ d) / l2, 0.0), 1.0)
+            dist = float(np.linalg.norm(q - (pts[j] + t * d)))
+            if dist <= cfg["lane_half_width"] and (best is None or dist < best[0]):
+                best = (dist, pts, j, t)
+    if best is None:
+        return out
+    _, pts, j0, t0 = best
+    # Arc length from the projection to each later vertex.
+    lens = [np.linalg.norm(pts[j + 1] - pts[j]) * ((1 - t0) if j == j0 else 1.0) for j in range(j0, len(pts) - 1)]
+    walked = sum(lens)
+    heading = None
+    acc = 0.0
+    for i, j in enumerate(range(j0, len(pts) - 1)):
+        d = pts[j + 1] - pts[j]
+        if acc + lens[i] >= cfg["lookahead"] and float(d @ d) > 0:
+            heading = math.atan2(d[1], d[0])
+            break
+        acc += lens[i]
+    if heading is None:
+        for j in range(len(pts) - 1, j0, -1):
+            d = pts[j] - pts[j - 1]
+            if float(d @ d) > 0:
+                heading = math.atan2(d[1], d[0])
+                break
+    if heading is None:
+        heading = 0.0
+    ends = walked < cfg["range"] - cfg["end_margin"]
+    out[:] = [1.0, 1.0 if ends else 0.0, walked if ends else 0.0, ref.wrap(heading - th)]
+    return out
+
+
 def standing(history, gate, dt):
     h = np.array(history, dtype=float)
     steps = gate["steps"]
@@ -97,6 +143,8 @@ def fuse(doc, sample, c0):
     phi, world, x_hat = paper_phi(doc, sample["history"], c0)
     if ext["leader"]["enabled"]:
         phi = np.concatenate([phi, leader_block(ext["leader"], sample, x_hat, dt)])
+    if ext["map"]["enabled"]:
+        phi = np.concatenate([phi, map_block(ext["map"], sample, x_hat)])
     assert phi.size == doc["features"]["length"]
     a = (phi - np.array(doc["features"]["mean"])) / np.array(doc["features"]["std"])
     layers = doc["network"]["layers"]

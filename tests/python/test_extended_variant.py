@@ -41,6 +41,17 @@ def neighbour(q, th, ahead, lateral, speed, accel, dh=0.0):
     return {"id": "n", "history": pts, "heading": th + dh, "speed": speed, "size": [5.0, 1.9]}
 
 
+def lane(q, th, start, length, bend, lateral=0.0, reverse=False):
+    """A centreline every 2 m from `start` to `start + length` m along th, turning `bend` rad/m."""
+    pts, x, y, h = [], q[0], q[1], th
+    c, s = math.cos(th), math.sin(th)
+    x, y = x + c * start - s * lateral, y + s * start + c * lateral
+    for _ in range(int(length / 2) + 1):
+        pts.append([x, y])
+        x, y, h = x + 2 * math.cos(h), y + 2 * math.sin(h), h + 2 * bend
+    return {"lane": "l", "centerline": pts[::-1] if reverse else pts}
+
+
 def augment(samples, rng):
     for i, s in enumerate(samples):
         h = s["history"]
@@ -61,6 +72,12 @@ def augment(samples, rng):
         if rng.random() < 0.3:
             nbs.append(neighbour(q, th, rng.uniform(6, 45), 0.2, 8.0, 0.0, dh=math.pi))   # oncoming
         s["neighbors"] = nbs
+        lanes = [lane(q, th, -4.0, 54.0 if rng.random() < 0.5 else rng.uniform(8, 40), rng.uniform(-0.02, 0.02),
+                      lateral=rng.uniform(-0.8, 0.8)),
+                 lane(q, th, -4.0, 54.0, 0.0, lateral=3.5)]            # the next lane
+        if rng.random() < 0.5:
+            lanes.append(lane(q, th, -4.0, 54.0, 0.0, lateral=0.3, reverse=True))  # oncoming
+        s["map"] = lanes if rng.random() < 0.8 else []
     return samples
 
 
@@ -80,7 +97,8 @@ def trained(tmp_path_factory):
     fusion_synthetic.write_jsonl(paths["heldout"], held)
     fusion_synthetic.write_jsonl(paths["baseline"], p_train + p_held)
     config = d / "fusion.yaml"
-    config.write_text("variant: extended\nextended:\n  regime_balance: 0.5\nnetwork:\n  hidden: [16, 8]\n"
+    config.write_text("variant: extended\nextended:\n  regime_balance: 0.5\n  map: {enabled: true}\n"
+                      "network:\n  hidden: [16, 8]\n"
                       "training:\n  epochs: 3\n  batch_size: 32\n")
     model = d / "model.json"
     r = run("train-fusion", "--train", paths["train"], "--heldout", paths["heldout"],
@@ -104,7 +122,7 @@ def test_numpy_forward_pass_matches_trajfuse_fuse(trained):
     samples = {s["id"]: s for s in read_jsonl(paths["heldout"])}
     baselines = {p["id"]: p for p in read_jsonl(paths["baseline"])}
     worst_w = worst_p = 0.0
-    leaders = 0
+    leaders = lanes = ends = 0
     for rec in read_jsonl(str(fused_path)):
         s = samples[rec["id"]]
         c0 = ref.most_probable(baselines[rec["id"]])
@@ -113,9 +131,13 @@ def test_numpy_forward_pass_matches_trajfuse_fuse(trained):
         worst_p = max(worst_p, np.max(np.abs(y - np.array(rec["fused"]))))
         _, _, x_hat = ext.paper_phi(doc, s["history"], c0)
         leaders += ext.leader_block(doc["config"]["fusion"]["extended"]["leader"], s, x_hat, 0.5)[0]
+        m = ext.map_block(doc["config"]["fusion"]["extended"]["map"], s, x_hat)
+        lanes += m[0]
+        ends += m[1]
     assert worst_w < 1e-9, worst_w
     assert worst_p < 1e-9, worst_p
-    assert 10 < leaders < 60  # the leader block is exercised both ways
+    assert 10 < leaders < 60  # the context blocks are exercised both ways
+    assert 10 < lanes < 60 and 5 < ends < lanes
 
 
 def test_standing_cars_get_exactly_the_baseline(trained):
@@ -134,9 +156,10 @@ def test_layout_and_format(trained):
     assert doc["format"] == "trajfuse.fusion-checkpoint/2"
     assert doc["config"]["fusion"]["variant"] == "extended"
     blocks = doc["features"]["layout"]
-    assert [b["block"] for b in blocks][-1] == "leader_context"
-    assert [b["size"] for b in blocks] == [12] * 7 + [5, 5, 5, 7]
-    assert doc["features"]["length"] == 106
+    assert [b["block"] for b in blocks][-2:] == ["leader_context", "map_context"]
+    assert [b["size"] for b in blocks] == [12] * 7 + [5, 5, 5, 7, 4]
+    assert [b["offset"] for b in blocks][-2:] == [99, 106]
+    assert doc["features"]["length"] == 110
 
 
 def test_unknown_format_is_refused_with_exit_2(trained):
