@@ -24,6 +24,7 @@
 #include "studies/closed_loop_study_runs.hpp"
 #include "closedloop/oracle_truth.hpp"
 #include "scenario/scenario.hpp"
+#include "scenario/scenario_overrides.hpp"
 #include "scenario/sim_config.hpp"
 
 namespace trajfuse::cli {
@@ -42,6 +43,7 @@ struct ClosedLoopOptions {
   std::string baseline_checkpoint, fusion_checkpoint, external;
   std::string cache_dir;
   std::optional<double> duration;
+  std::vector<std::string> sets;  // --set key.path=value, as simulate's
   std::string replay;
   std::string oracle_truth;
   int oracle_iterations = 10;
@@ -67,7 +69,8 @@ std::map<std::pair<std::string, std::string>, std::pair<double, double>> ego_pos
 // Replays RUNDIR's ego commands on the same scenario, config and seed, headless.
 int run_replay(const ClosedLoopOptions& opt) {
   if (!opt.scenarios.empty() || !opt.seeds.empty() || !opt.variants.empty() || !opt.config.empty() ||
-      !opt.baseline_checkpoint.empty() || !opt.fusion_checkpoint.empty() || !opt.external.empty() || opt.duration) {
+      !opt.baseline_checkpoint.empty() || !opt.fusion_checkpoint.empty() || !opt.external.empty() || opt.duration ||
+      !opt.sets.empty()) {
     throw InputError("--replay takes its scenario, seed, variant and config from the run folder: give only --out "
                      "(and --cache-dir)");
   }
@@ -129,6 +132,7 @@ std::string oracle_fixed_point(const ClosedLoopOptions& opt, const sim::PlannedR
   if (!opt.config.empty()) req.base_argv.insert(req.base_argv.end(), {"--config", opt.config});
   if (opt.duration) req.base_argv.insert(req.base_argv.end(), {"--duration", format_double(*opt.duration)});
   if (!opt.cache_dir.empty()) req.base_argv.insert(req.base_argv.end(), {"--cache-dir", opt.cache_dir});
+  for (const auto& text : opt.sets) req.base_argv.insert(req.base_argv.end(), {"--set", text});
   req.work_dir = (fs::path(opt.out) / "oracle_iterations").string();
   req.max_iterations = opt.oracle_iterations;
   std::error_code ec;
@@ -164,6 +168,7 @@ int run_closed_loop_command(const ClosedLoopOptions& opt) {
   req.external_command = opt.external;
   req.cache_dir = opt.cache_dir;
   req.duration = opt.duration;
+  req.sets = opt.sets;
   req.executable = self_executable();
   if (!opt.quiet) req.progress = [](const std::string& line) { std::cerr << "trajfuse closed-loop: " << line << '\n'; };
   const sim::StudyPlan plan = sim::plan_study(req);  // everything validated before anything runs
@@ -187,7 +192,9 @@ int run_closed_loop_command(const ClosedLoopOptions& opt) {
     if (r.key.variant == "oracle" && opt.oracle_truth.empty() && opt.oracle_iterations > 0) {
       o.oracle_truth = oracle_fixed_point(opt, r, o);
     }
-    sim::run_closed_loop(sim::load_scenario(r.scenario_file), sim::SimConfig{}, plan.config, o);
+    std::vector<sim::ScenarioOverride> overrides;
+    for (const auto& text : opt.sets) overrides.push_back(sim::parse_override(text));
+    sim::run_closed_loop(sim::load_scenario_with_overrides(r.scenario_file, overrides), sim::SimConfig{}, plan.config, o);
     if (!opt.quiet) std::cerr << "trajfuse closed-loop: " << sim::run_label(r.key) << " -> " << opt.out << '\n';
     return 0;
   }
@@ -228,6 +235,7 @@ void add_closed_loop_command(CLI::App& app, CommandSet& commands) {
                   "where compiled scenarios are kept (default: $TRAJFUSE_CACHE_DIR or ~/.cache/trajfuse)");
   sub->add_option_function<double>(
       "--duration", [opt](double v) { opt->duration = v; }, "simulated seconds, overriding the scenarios'");
+  sub->add_option("--set", opt->sets, "override a scenario key, e.g. --set stressors.ego_events.0.gap=6 (repeatable)");
   sub->add_option("--replay", opt->replay, "a run folder: replay its recorded ego commands headless into --out");
   sub->add_option("--oracle-truth", opt->oracle_truth,
                   "oracle only: an earlier run folder of the same scenario and seed whose tracks are the truth");

@@ -29,6 +29,7 @@ void add_run_command(CLI::App& app, CommandSet& commands);
 void add_regress_command(CLI::App& app, CommandSet& commands);
 void add_sweep_command(CLI::App& app, CommandSet& commands);
 void add_merge_command(CLI::App& app, CommandSet& commands);
+void add_stress_command(CLI::App& app, CommandSet& commands);
 void add_closed_loop_command(CLI::App& app, CommandSet& commands);
 
 }  // namespace trajfuse::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   cli::add_regress_command(app, commands);
   cli::add_sweep_command(app, commands);
   cli::add_merge_command(app, commands);
+  cli::add_stress_command(app, commands);
   cli::add_closed_loop_command(app, commands);
 
   try {

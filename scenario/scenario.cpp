@@ -288,7 +288,11 @@ void validate_scenario(const Scenario& s, const std::string& where) {
     if (!(e.brake_decel >= 0 && e.brake_decel <= 9.0)) bad(k + ".brake_decel", "must be in [0, 9]");
     if (!(e.brake_delay >= 0)) bad(k + ".brake_delay", "must be >= 0");
     positive(k + ".brake_duration", e.brake_duration);
+    if (!(e.pre_brake_decel >= 0 && e.pre_brake_decel <= 9.0)) bad(k + ".pre_brake_decel", "must be in [0, 9]");
+    if (!(e.pre_brake_duration >= 0 && e.pre_brake_duration <= 20.0)) bad(k + ".pre_brake_duration", "must be in [0, 20] s");
     positive(k + ".trigger_distance", e.trigger_distance);
+    if (!(e.runner_speed >= 0 && e.runner_speed <= 30.0)) bad(k + ".runner_speed", "must be in [0, 30] m/s (0 = the approach's limit)");
+    if (!(std::fabs(e.arrival_offset) <= 10.0)) bad(k + ".arrival_offset", "must be in [-10, 10] s");
     if (e.kind == "red_light_runner" && e.route.size() < 2) {
       bad(k + ".route", "needs the crossing approach edge and at least one edge after the junction");
     }

@@ -207,12 +207,22 @@ struct EgoEvent {
   double brake_decel = 0.0;
   double brake_delay = 0.0;
   double brake_duration = 3.0;
+  // A gentle first stage (0 = none, as before): the intruder brakes at
+  // `pre_brake_decel` for `pre_brake_duration` s before `brake_decel`, so the
+  // regime shows in its history before the hard braking (docs/stress.md).
+  double pre_brake_decel = 0.0;
+  double pre_brake_duration = 0.0;
   // red_light_runner: once the ego is `trigger_distance` m from the end of
   // its lane and has green, a vehicle is added on `route` (first edge: the
   // crossing approach), placed to reach the end of that edge when the ego
   // reaches the end of its lane, and ignores its red light and right of way.
+  // Its two difficulty keys: `runner_speed` (m/s; 0 = the approach's limit)
+  // and `arrival_offset` (s the runner reaches the end of its approach after
+  // the ego reaches the end of its lane; 0 = together, the hardest timing).
   std::vector<std::string> route;
   double trigger_distance = 60.0;
+  double runner_speed = 0.0;
+  double arrival_offset = 0.0;
 };
 
 struct Stressors {

@@ -123,6 +123,11 @@ Json stressors_json(const Stressors& st) {
                         {"brake_decel", e.brake_decel}, {"brake_delay", e.brake_delay},
                         {"brake_duration", e.brake_duration}, {"route", e.route},
                         {"trigger_distance", e.trigger_distance}});
+      // The difficulty keys added by issue 20 only when set, so the scenarios without them hash as before.
+      if (e.runner_speed != 0.0) events.back()["runner_speed"] = e.runner_speed;
+      if (e.pre_brake_decel != 0.0) events.back()["pre_brake_decel"] = e.pre_brake_decel;
+      if (e.pre_brake_duration != 0.0) events.back()["pre_brake_duration"] = e.pre_brake_duration;
+      if (e.arrival_offset != 0.0) events.back()["arrival_offset"] = e.arrival_offset;
     }
     j["ego_events"] = events;
   }

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include "predictor/config_reader.hpp"
 #include "predictor/errors.hpp"
@@ -23,6 +25,14 @@ std::vector<std::string> split_path(const std::string& key) {
   return parts;
 }
 
+// "0", "12": a list index; anything else is a key.
+std::optional<std::size_t> list_index(const std::string& part) {
+  if (part.empty() || part.size() > 6 || !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  return static_cast<std::size_t>(std::stoul(part));
+}
+
 // yaml-cpp nodes are handles: assigning through a subscript edits the document.
 void apply(YAML::Node root, const ScenarioOverride& o, const std::string& file) {
   YAML::Node value;
@@ -36,7 +46,24 @@ void apply(YAML::Node root, const ScenarioOverride& o, const std::string& file) 
   std::string walked;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     walked += (walked.empty() ? "" : ".") + parts[i];
+    // A number indexes an existing list entry (stressors.ego_events.0.gap): the
+    // difficulty keys of the conflict scenarios live in such entries.
+    if (node.IsSequence()) {
+      const std::optional<std::size_t> index = list_index(parts[i]);
+      if (!index || *index >= node.size()) {
+        throw InputError(file + ": --set " + o.key + ": '" + walked + "': the list has " + std::to_string(node.size()) +
+                         " entries, index them 0.." + std::to_string(node.size() == 0 ? 0 : node.size() - 1));
+      }
+      YAML::Node entry = node[*index];
+      if (!entry.IsMap()) throw InputError(file + ": --set " + o.key + ": key '" + walked + "' is not a mapping");
+      node.reset(entry);
+      continue;
+    }
     YAML::Node next = node[parts[i]];
+    if (next && next.IsSequence()) {
+      node.reset(next);
+      continue;
+    }
     if (!next || next.IsNull()) {
       next = YAML::Node(YAML::NodeType::Map);
       node[parts[i]] = next;
@@ -44,6 +71,15 @@ void apply(YAML::Node root, const ScenarioOverride& o, const std::string& file) 
       throw InputError(file + ": --set " + o.key + ": key '" + walked + "' is not a mapping");
     }
     node.reset(next);  // rebinds; operator= would overwrite the parent's value
+  }
+  if (node.IsSequence()) {
+    const std::optional<std::size_t> index = list_index(parts.back());
+    if (!index || *index >= node.size()) {
+      throw InputError(file + ": --set " + o.key + ": '" + o.key + "' indexes a list of " + std::to_string(node.size()) +
+                       " entries");
+    }
+    node[*index] = value;
+    return;
   }
   node[parts.back()] = value;
 }

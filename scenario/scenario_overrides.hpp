@@ -2,7 +2,9 @@
 // Scenario overrides (`--set key.path=value`): a patch of the scenario's YAML
 // document applied before the strict reader, so that a mistyped key is still
 // an error naming it and every value is checked like one written in the file.
-// Used by `trajfuse simulate --set` and by sweep parameters (docs/sweeps.md).
+// A numeric part indexes a list entry (`stressors.ego_events.0.brake_decel`).
+// Used by `trajfuse simulate --set`, `closed-loop --set` and by sweep and
+// stress parameters (docs/sweeps.md, docs/stress.md).
 #include <string>
 #include <vector>
 

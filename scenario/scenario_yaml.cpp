@@ -183,8 +183,12 @@ void read_stressors(YamlMap m, Stressors& st) {
       e.read("brake_decel", ev.brake_decel);
       e.read("brake_delay", ev.brake_delay);
       e.read("brake_duration", ev.brake_duration);
+      e.read("pre_brake_decel", ev.pre_brake_decel);
+      e.read("pre_brake_duration", ev.pre_brake_duration);
       e.read("route", ev.route);
       e.read("trigger_distance", ev.trigger_distance);
+      e.read("runner_speed", ev.runner_speed);
+      e.read("arrival_offset", ev.arrival_offset);
       e.finish();
       st.ego_events.push_back(std::move(ev));
     }

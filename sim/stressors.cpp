@@ -372,7 +372,8 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
           e.phase = Phase::braking;
           e.phase_ms = t_ms;
-          Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.brake_decel * static_cast<double>(step_ms) / 1000.0));
+          const double first = ev.pre_brake_decel > 0.0 ? ev.pre_brake_decel : ev.brake_decel;
+          Vehicle::setSpeed(e.id, std::max(0.0, e.speed - first * static_cast<double>(step_ms) / 1000.0));
           return;
         }
         if (ev.brake_decel <= 0 && t_ms >= e.phase_ms + ms(ev.lane_change_duration + ev.brake_duration)) {
@@ -383,13 +384,21 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
         return;
       }
       case Phase::braking: {
-        if (t_ms >= e.phase_ms + ms(ev.brake_duration)) {
+        const bool two_stage = ev.pre_brake_decel > 0.0;
+        const double pre = two_stage ? ev.pre_brake_duration : 0.0;
+        if (t_ms >= e.phase_ms + ms(pre + ev.brake_duration)) {
           release(session, e);
           return;
         }
         // setSpeed commands the coming step, so aim at t + step.
         const double elapsed = static_cast<double>(t_ms + step_ms - e.phase_ms) / 1000.0;
-        Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.brake_decel * elapsed));
+        if (!two_stage) {
+          Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.brake_decel * elapsed));
+        } else if (elapsed <= pre) {
+          Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.pre_brake_decel * elapsed));
+        } else {
+          Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.pre_brake_decel * pre - ev.brake_decel * (elapsed - pre)));
+        }
         return;
       }
       default:
@@ -419,8 +428,9 @@ void EgoEventEngine::step_runner(const SumoSession& session, State& e, std::int6
         if (std::hypot(ego_end.x - runner_end.x, ego_end.y - runner_end.y) > 30.0) return;
         // Arrive at the end of the crossing approach when the ego reaches the end of its lane.
         const double length = libsumo::Lane::getLength(approach);
-        const double v = libsumo::Lane::getMaxSpeed(approach);
-        const double pos = std::clamp(length - v * d_ego / v_ego, 0.0, std::max(0.0, length - 1.0));
+        const double v = ev.runner_speed > 0.0 ? ev.runner_speed : libsumo::Lane::getMaxSpeed(approach);
+        const double pos =
+            std::clamp(length - v * (d_ego / v_ego + ev.arrival_offset), 0.0, std::max(0.0, length - 1.0));
         libsumo::Route::add(e.id + "_route", ev.route);
         Vehicle::add(e.id, e.id + "_route", type_, "now", "0", number(pos), number(v));
         e.speed = v;

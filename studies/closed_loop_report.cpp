@@ -35,6 +35,8 @@ std::string fmt_ci(const std::optional<Interval>& iv) {
   return fmt(iv->estimate, 2) + " [" + fmt(iv->low, 2) + ", " + fmt(iv->high, 2) + "]";
 }
 
+}  // namespace
+
 std::string html_table(const TextTable& t) {
   std::string s = "<table>\n<caption>" + xml_escape(t.title) + "</caption>\n<thead><tr>";
   for (const auto& h : t.header) s += "<th>" + xml_escape(h) + "</th>";
@@ -50,6 +52,8 @@ std::string html_table(const TextTable& t) {
   if (!t.note.empty()) s += "<p class=\"note\">" + xml_escape(t.note) + "</p>\n";
   return s;
 }
+
+namespace {
 
 const RunRecord* find_run(const std::vector<RunRecord>& runs, const std::string& scenario, const std::string& variant,
                           std::uint64_t seed) {

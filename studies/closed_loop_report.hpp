@@ -45,6 +45,10 @@ std::optional<Encounter> pick_encounter(const StudyAggregate& a, const std::vect
 // 0.5 s from `before` seconds ahead of it to `after` seconds past it.
 Figure encounter_figure(const Encounter& e, double before, double after);
 
+// A table as HTML (caption, header, first column as row headers, note); shared
+// with the stress report.
+std::string html_table(const TextTable& t);
+
 std::string closed_loop_markdown(const StudyAggregate& a, const std::vector<Figure>& figures,
                                  const std::string& provenance);
 std::string closed_loop_html(const StudyAggregate& a, const std::vector<Figure>& figures,

@@ -21,6 +21,7 @@
 #include "studies/closed_loop_study_stats.hpp"
 #include "common/process.hpp"
 #include "scenario/scenario.hpp"
+#include "scenario/scenario_overrides.hpp"
 
 namespace trajfuse::sim {
 
@@ -51,12 +52,15 @@ Json study_inputs(const StudyRequest& r, const StudyPlan& p) {
   Json scen = Json::object();
   for (std::size_t i = 0; i < p.scenario_names.size(); ++i) scen[p.scenario_names[i]] = sha256_file(p.scenario_files[i]);
   auto file_hash = [](const std::string& f) { return f.empty() ? Json(nullptr) : Json(sha256_file(f)); };
-  return Json{{"config_hash", p.config_hash},
+  Json inputs{{"config_hash", p.config_hash},
               {"baseline_checkpoint_sha256", file_hash(r.baseline_checkpoint)},
               {"fusion_checkpoint_sha256", file_hash(r.fusion_checkpoint)},
               {"external_command", r.external_command.empty() ? Json(nullptr) : Json(r.external_command)},
               {"duration", r.duration ? Json(*r.duration) : Json(nullptr)},
               {"scenarios_sha256", scen}};
+  // Only with overrides, so a study without them records what it did before.
+  if (!r.sets.empty()) inputs["sets"] = r.sets;
+  return inputs;
 }
 
 void check_same_inputs(const std::string& dir, const Json& now) {
@@ -80,6 +84,10 @@ void check_same_inputs(const std::string& dir, const Json& now) {
       throw InputError("--out " + dir + ": holds runs made with another " + std::string(key) +
                        " (see " + f.string() + "); use a new --out folder");
     }
+  }
+  if (before.value("sets", nlohmann::json()) != nlohmann::json(now.value("sets", Json()))) {
+    throw InputError("--out " + dir + ": holds runs made with other --set overrides (see " + f.string() +
+                     "); use a new --out folder");
   }
   if (before.contains("scenarios_sha256")) {
     for (const auto& [name, sha] : now["scenarios_sha256"].items()) {
@@ -137,7 +145,9 @@ StudyPlan plan_study(const StudyRequest& r) {
 
   for (const auto& f : r.scenario_files) {
     must_be_file("--scenario", f);
-    const Scenario s = load_scenario(f);  // strict: errors name file:line and key
+    std::vector<ScenarioOverride> overrides;
+    for (const auto& text : r.sets) overrides.push_back(parse_override(text));
+    const Scenario s = load_scenario_with_overrides(f, overrides);  // strict: errors name file:line and key
     if (std::find(p.scenario_names.begin(), p.scenario_names.end(), s.name) != p.scenario_names.end()) {
       throw InputError("--scenario: two scenarios are named '" + s.name + "' (" + f +
                        "); run folders are named after the scenario");
@@ -218,6 +228,7 @@ StudyPlan plan_study(const StudyRequest& r) {
         if (v == "external") run.argv.insert(run.argv.end(), {"--external", r.external_command});
         if (!r.cache_dir.empty()) run.argv.insert(run.argv.end(), {"--cache-dir", absolute(r.cache_dir)});
         if (r.duration) run.argv.insert(run.argv.end(), {"--duration", format_double(*r.duration)});
+        for (const auto& text : r.sets) run.argv.insert(run.argv.end(), {"--set", text});
         p.runs.push_back(std::move(run));
       }
     }

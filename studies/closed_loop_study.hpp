@@ -30,6 +30,7 @@ struct StudyRequest {
   std::string external_command;        // external
   std::string cache_dir;               // passed on to every run ("" = the runs' default)
   std::optional<double> duration;      // s recorded, overriding every scenario's (passed on)
+  std::vector<std::string> sets;       // --set key.path=value on every scenario (passed on)
   std::string executable;              // the trajfuse started per run (apps/self_executable.hpp)
   int bootstrap_resamples = 0;         // from EvalConfig when 0 (set by plan_study)
   std::uint64_t bootstrap_seed = 0;

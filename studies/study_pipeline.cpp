@@ -90,8 +90,9 @@ bool complete(const std::vector<std::string>& outputs) {
   return true;
 }
 
-// Runs one step as a child process and waits; its output goes to logs/<name>.log.
-double run_step(const StudyStep& step, const std::string& exe, const fs::path& logs) {
+}  // namespace
+
+double run_step(const StudyStep& step, const std::string& exe, const std::string& logs) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> argv = {exe};
   argv.insert(argv.end(), step.args.begin(), step.args.end());
@@ -113,6 +114,8 @@ double run_step(const StudyStep& step, const std::string& exe, const fs::path& l
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+
+namespace {
 
 // plan.json ties the folder to one resolved config.
 void check_plan(const StudyConfig& c, const fs::path& out, bool quick) {
@@ -267,7 +270,7 @@ void run_study(const StudyConfig& config_in, const StudyOptions& opt) {
       continue;
     }
     if (opt.log) *opt.log << "trajfuse run: " << step.name << " ...\n" << std::flush;
-    const double s = run_step(step, opt.executable, out / "logs");
+    const double s = run_step(step, opt.executable, (out / "logs").string());
     step_times[step.name] = s;
     if (opt.log) {
       char took[32];

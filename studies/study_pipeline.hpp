@@ -44,6 +44,12 @@ struct StudyStep {
   std::vector<std::string> outputs;
 };
 
+// Runs one step as a child process and waits; its output goes to
+// <logs>/<name>.log. Exit 2 of the child is InputError, any other failure (or
+// a missing output) RuntimeFailure, each naming the step, log and rerun command.
+// Returns the wall seconds. Shared with `trajfuse stress` (its training).
+double run_step(const StudyStep& step, const std::string& exe, const std::string& logs);
+
 // The child-process steps after the simulations, in order (for tests and the
 // report's list of commands).
 std::vector<StudyStep> study_steps(const StudyConfig& config, const std::string& out_dir);

@@ -30,12 +30,7 @@ std::string value_text(const YAML::Node& n) {
   return e.c_str();
 }
 
-bool is_name(const std::string& s) {
-  if (s.empty()) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
-}
+bool is_name(const std::string& s) { return is_sweep_name(s); }
 
 // Characters an id (and so a folder name) may carry; others become '_'.
 std::string id_part(const std::string& s) {
@@ -55,33 +50,6 @@ std::int64_t parse_seed(const YAML::Node& n, const std::string& where) {
   } catch (const YAML::Exception&) {
     throw InputError(where + line_of(n) + ": a seed must be a whole number from 0 to 2147483647");
   }
-}
-
-std::vector<std::int64_t> read_seeds(YamlMap& root) {
-  std::vector<std::int64_t> seeds;
-  if (!root.has("seeds")) root.fail("seeds", "is required (a list, or \"FIRST..LAST\")");
-  const YAML::Node n = root.raw("seeds");
-  const std::string where = root.file();
-  if (n.IsScalar()) {
-    const std::string text = n.as<std::string>();
-    const std::size_t dots = text.find("..");
-    if (dots == std::string::npos) {
-      seeds.push_back(parse_seed(n, where));
-    } else {
-      const std::int64_t a = parse_seed(YAML::Node(text.substr(0, dots)), where + line_of(n));
-      const std::int64_t b = parse_seed(YAML::Node(text.substr(dots + 2)), where + line_of(n));
-      if (b < a) root.fail("seeds", "range '" + text + "' ends before it starts");
-      for (std::int64_t s = a; s <= b; ++s) seeds.push_back(s);
-    }
-  } else if (n.IsSequence()) {
-    for (const auto& e : n) seeds.push_back(parse_seed(e, where));
-  } else {
-    root.fail("seeds", "must be a list of whole numbers or \"FIRST..LAST\"");
-  }
-  if (seeds.empty()) root.fail("seeds", "must not be empty");
-  std::set<std::int64_t> unique(seeds.begin(), seeds.end());
-  if (unique.size() != seeds.size()) root.fail("seeds", "lists a seed twice");
-  return seeds;
 }
 
 // A mapping of scalar keys, in document order.
@@ -172,6 +140,62 @@ bool matches(const SweepJob& j, const Assignment& pattern) {
 
 }  // namespace
 
+bool is_sweep_name(const std::string& s) {
+  if (s.empty()) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+std::vector<std::int64_t> read_seed_list(YamlMap& root, const std::string& key) {
+  std::vector<std::int64_t> seeds;
+  if (!root.has(key)) root.fail(key, "is required (a list, or \"FIRST..LAST\")");
+  const YAML::Node n = root.raw(key);
+  const std::string where = root.file();
+  if (n.IsScalar()) {
+    const std::string text = n.as<std::string>();
+    const std::size_t dots = text.find("..");
+    if (dots == std::string::npos) {
+      seeds.push_back(parse_seed(n, where));
+    } else {
+      const std::int64_t a = parse_seed(YAML::Node(text.substr(0, dots)), where + line_of(n));
+      const std::int64_t b = parse_seed(YAML::Node(text.substr(dots + 2)), where + line_of(n));
+      if (b < a) root.fail(key, "range '" + text + "' ends before it starts");
+      for (std::int64_t s = a; s <= b; ++s) seeds.push_back(s);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) seeds.push_back(parse_seed(e, where));
+  } else {
+    root.fail(key, "must be a list of whole numbers or \"FIRST..LAST\"");
+  }
+  if (seeds.empty()) root.fail(key, "must not be empty");
+  std::set<std::int64_t> unique(seeds.begin(), seeds.end());
+  if (unique.size() != seeds.size()) root.fail(key, "lists a seed twice");
+  return seeds;
+}
+
+void read_job_policy(YamlMap j, SweepJobPolicy& policy) {
+  j.read("timeout", policy.timeout);
+  j.read("retries", policy.retries);
+  j.finish();
+  if (policy.timeout <= 0) j.fail("timeout", "must be positive (seconds)");
+  if (policy.retries < 0) j.fail("retries", "must be 0 or more");
+}
+
+void read_slurm(YamlMap s, SweepSlurm& slurm) {
+  s.read("shards", slurm.shards);
+  s.read("cpus_per_task", slurm.cpus_per_task);
+  s.read("mem", slurm.mem);
+  s.read("time", slurm.time);
+  s.read("partition", slurm.partition);
+  s.read("account", slurm.account);
+  s.read("merge_mem", slurm.merge_mem);
+  s.read("merge_time", slurm.merge_time);
+  s.finish();
+  if (slurm.shards < 1) s.fail("shards", "must be at least 1");
+  if (slurm.cpus_per_task < 1) s.fail("cpus_per_task", "must be at least 1");
+}
+
 SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& name, const std::string& base_dir) {
   const YAML::Node doc = load_yaml_text(text, name);
   YamlMap root(doc, name, "");
@@ -209,41 +233,19 @@ SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& n
     if (unique.size() != values.size()) throw InputError(name + line_of(k) + ": parameters." + key + " lists a value twice");
     c.parameters.emplace_back(key, std::move(values));
   });
-  c.seeds = read_seeds(root);
+  c.seeds = read_seed_list(root, "seeds");
   root.read("variants", c.variants);
   for (const auto& v : c.variants) {
     if (!is_name(v)) root.fail("variants", "entry '" + v + "' may hold letters, digits, '_', '-', '.'");
   }
   if (c.command == "closed-loop" && c.variants.empty()) root.fail("variants", "is required for command closed-loop");
   if (c.command == "simulate" && !c.variants.empty()) root.fail("variants", "applies to command closed-loop only");
-  // closed-loop takes no scenario overrides (--set) yet: fail here, not in every job.
-  if (c.command == "closed-loop" && !c.parameters.empty()) root.fail("parameters", "apply to command simulate only");
   c.include = read_assignments(root, "include");
   c.exclude = read_assignments(root, "exclude");
   root.read("args", c.args);
-  {
-    YamlMap j = root.child("job");
-    j.read("timeout", c.job.timeout);
-    j.read("retries", c.job.retries);
-    j.finish();
-    if (c.job.timeout <= 0) j.fail("timeout", "must be positive (seconds)");
-    if (c.job.retries < 0) j.fail("retries", "must be 0 or more");
-  }
+  read_job_policy(root.child("job"), c.job);
   read_summary(root, c);
-  {
-    YamlMap s = root.child("slurm");
-    s.read("shards", c.slurm.shards);
-    s.read("cpus_per_task", c.slurm.cpus_per_task);
-    s.read("mem", c.slurm.mem);
-    s.read("time", c.slurm.time);
-    s.read("partition", c.slurm.partition);
-    s.read("account", c.slurm.account);
-    s.read("merge_mem", c.slurm.merge_mem);
-    s.read("merge_time", c.slurm.merge_time);
-    s.finish();
-    if (c.slurm.shards < 1) s.fail("shards", "must be at least 1");
-    if (c.slurm.cpus_per_task < 1) s.fail("cpus_per_task", "must be at least 1");
-  }
+  read_slurm(root.child("slurm"), c.slurm);
   root.finish();
 
   // Include and exclude may only name axes the grid has (a typo would
@@ -266,9 +268,6 @@ SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& n
       if (k == "scenario" && !scenario_names.count(v)) throw InputError(name + ": include names unknown scenario '" + v + "'");
       if (k == "seed") parse_seed(YAML::Node(v), name + ": include seed");
       if (k == "variant" && !is_name(v)) throw InputError(name + ": include variant '" + v + "' is not a name");
-      if (c.command == "closed-loop" && k != "scenario" && k != "seed" && k != "variant") {
-        throw InputError(name + ": include: '" + k + "': parameters apply to command simulate only");
-      }
     }
   }
   return c;
@@ -352,6 +351,9 @@ std::vector<std::string> job_arguments(const SweepConfig& c, const SweepJob& j, 
     a.push_back(k + "=" + v);
   }
   a.insert(a.end(), c.args.begin(), c.args.end());
+  for (const auto& [variant, args] : c.variant_args) {
+    if (variant == j.variant) a.insert(a.end(), args.begin(), args.end());
+  }
   a.push_back("--out");
   a.push_back(out_dir);
   return a;

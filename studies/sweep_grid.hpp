@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "predictor/config_reader.hpp"
+
 namespace trajfuse::sim {
 
 inline constexpr const char* kSweepConfigFormat = "trajfuse.sweep-config/1";
@@ -53,6 +55,9 @@ struct SweepConfig {
   std::vector<Assignment> include;
   std::vector<Assignment> exclude;
   std::vector<std::string> args;  // extra arguments of every job
+  // Extra arguments of the jobs of one variant (set by `trajfuse stress`: the
+  // checkpoints only the variants that use them may be given).
+  std::vector<std::pair<std::string, std::vector<std::string>>> variant_args;
   SweepJobPolicy job;
   std::vector<SweepField> summary;
   SweepSlurm slurm;
@@ -74,6 +79,14 @@ struct SweepJob {
 // Relative scenario paths are resolved against the config's folder.
 SweepConfig load_sweep_config(const std::string& path);
 SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& name, const std::string& base_dir);
+
+// Pieces of the reader that `trajfuse stress` shares (studies/stress_config.hpp):
+// a name (letters, digits, _ - .); a seed list or "FIRST..LAST" at `key`
+// (required, no repeats); the `job:` and `slurm:` sections.
+bool is_sweep_name(const std::string& s);
+std::vector<std::int64_t> read_seed_list(YamlMap& map, const std::string& key);
+void read_job_policy(YamlMap map, SweepJobPolicy& policy);
+void read_slurm(YamlMap map, SweepSlurm& slurm);
 
 // The jobs of the sweep, sorted by id. Throws InputError for two jobs with the
 // same id or an include/exclude entry naming an unknown axis or value.

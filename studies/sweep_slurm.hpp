@@ -21,6 +21,17 @@ struct SlurmScripts {
   std::string submit;
 };
 
+// The two commands of the scripts, after the executable: each shard task runs
+// `<shard> --shard I/N --jobs J --out <root>/shard-I`, the merge job
+// `<merge> <root>/shard-0 ... --out <root>/merged`. The sweep's are
+// `sweep --config C` and `merge`; `trajfuse stress` gives its own.
+struct SlurmCommands {
+  std::string shard;
+  std::string merge;
+};
+SlurmScripts write_slurm_scripts(const SweepConfig& config, const SlurmCommands& commands, const std::string& root,
+                                 const std::string& executable);
+
 // `config_path` and `root` are made absolute (the tasks run in another
 // folder); `executable` is the trajfuse binary the tasks run.
 SlurmScripts write_slurm_scripts(const SweepConfig& config, const std::string& config_path, const std::string& root,

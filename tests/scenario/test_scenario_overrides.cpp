@@ -63,5 +63,48 @@ TEST(SimulateSetOption, UnknownKeyExitsTwoNamingTheKey) {
   EXPECT_NE(r.err.find("traffic.demnd"), std::string::npos) << r.err;
 }
 
+std::string red_light() { return source_dir() + "/scenarios/conflict_urban_red_light.yaml"; }
+std::string brake() { return source_dir() + "/scenarios/conflict_highway_brake.yaml"; }
+
+// The difficulty keys of the conflict scenarios sit in list entries
+// (stressors.ego_events); a numeric path part indexes them (issue 20).
+TEST(ScenarioOverrides, NumericPartIndexesAListEntry) {
+  const Scenario s = load_scenario_with_overrides(
+      brake(), {parse_override("stressors.ego_events.0.brake_decel=4.5"), parse_override("stressors.ego_events.0.gap=7")});
+  ASSERT_EQ(s.stressors.ego_events.size(), 1u);
+  EXPECT_EQ(s.stressors.ego_events[0].brake_decel, 4.5);
+  EXPECT_EQ(s.stressors.ego_events[0].gap, 7.0);
+  EXPECT_EQ(s.stressors.ego_events[0].behind, 15.0);  // the file's value, untouched
+}
+
+TEST(ScenarioOverrides, IndexPastTheListIsAnErrorNamingTheKey) {
+  try {
+    load_scenario_with_overrides(brake(), {parse_override("stressors.ego_events.1.gap=7")});
+    FAIL() << "accepted an index past the list";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stressors.ego_events.1.gap"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_scenario_with_overrides(brake(), {parse_override("stressors.ego_events.first.gap=7")}), InputError);
+}
+
+// The red-light runner's difficulty keys, range-checked like any other value.
+TEST(ScenarioOverrides, RunnerSpeedAndArrivalOffsetAreCheckedKeys) {
+  const Scenario s = load_scenario_with_overrides(red_light(), {parse_override("stressors.ego_events.0.runner_speed=10"),
+                                                                parse_override("stressors.ego_events.0.arrival_offset=-1.5")});
+  EXPECT_EQ(s.stressors.ego_events[0].runner_speed, 10.0);
+  EXPECT_EQ(s.stressors.ego_events[0].arrival_offset, -1.5);
+  EXPECT_THROW(load_scenario_with_overrides(red_light(), {parse_override("stressors.ego_events.0.runner_speed=45")}),
+               InputError);
+  EXPECT_THROW(load_scenario_with_overrides(red_light(), {parse_override("stressors.ego_events.0.arrival_offset=11")}),
+               InputError);
+}
+
+TEST(ClosedLoopSetOption, UnknownKeyExitsTwoNamingTheKey) {
+  const auto r = run_cli("closed-loop --scenario " + brake() +
+                         " --seeds 1 --predictor cv --set stressors.ego_events.0.brake_decl=5 --out /tmp/unused-cl-set");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("brake_decl"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace trajfuse::sim

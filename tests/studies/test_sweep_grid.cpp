@@ -54,11 +54,23 @@ TEST(SweepGrid, ClosedLoopIdsEndWithTheVariant) {
   EXPECT_EQ(ids(expand_grid(c)), expected);
 }
 
-TEST(SweepConfigErrors, ClosedLoopTakesNoScenarioParameters) {
-  EXPECT_THROW(sweep_config_from_yaml("name: t\ncommand: closed-loop\nscenarios: {highway: highway.yaml}\n"
-                                      "parameters: {duration: [60]}\nseeds: [3]\nvariants: [cv]\n",
-                                      "t.yaml", scenarios_dir()),
-               InputError);
+// closed-loop takes --set since issue 20, so its sweeps may have parameters;
+// the variant's own arguments (checkpoints) go to its jobs only.
+TEST(SweepGrid, ClosedLoopJobsCarryTheirParametersAndTheirVariantsArguments) {
+  auto c = sweep_config_from_yaml("name: t\ncommand: closed-loop\nscenarios: {highway: highway.yaml}\n"
+                                  "parameters: {traffic.demand: [700]}\nseeds: [3]\nvariants: [baseline, cv]\n",
+                                  "t.yaml", scenarios_dir());
+  c.variant_args = {{"baseline", {"--baseline-checkpoint", "b.json"}}};
+  const auto jobs = expand_grid(c);
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[0].id, "highway/traffic.demand=700/seed-3/baseline");
+  const std::vector<std::string> baseline = {"closed-loop", "--scenario", scenarios_dir() + "/highway.yaml", "--seeds",
+                                             "3..3", "--predictor", "baseline", "--set", "traffic.demand=700",
+                                             "--baseline-checkpoint", "b.json", "--out", "d"};
+  EXPECT_EQ(job_arguments(c, jobs[0], "d"), baseline);
+  const std::vector<std::string> cv = {"closed-loop", "--scenario", scenarios_dir() + "/highway.yaml", "--seeds",
+                                       "3..3", "--predictor", "cv", "--set", "traffic.demand=700", "--out", "d"};
+  EXPECT_EQ(job_arguments(c, jobs[1], "d"), cv);
 }
 
 TEST(SweepGrid, ExcludeDropsEveryJobMatchingAllKeysOfAnEntry) {
