@@ -29,7 +29,8 @@ std::string fmt(double v, int decimals) {
 
 // A level position in the family's units, with the censored ends spelled out.
 std::string position_text(const StressFamily& f, double position) {
-  if (position >= static_cast<double>(f.levels.size())) return "> " + f.levels.back();
+  // Between the hardest level and "never" (a bootstrap quantile between censored and not): beyond the last level.
+  if (position > static_cast<double>(f.levels.size() - 1)) return "> " + f.levels.back();
   if (position <= 0.0) return "<= " + f.levels.front();
   const auto v = position_value(f.level_values, position);
   return v ? fmt(*v, 2) : "n/a";
