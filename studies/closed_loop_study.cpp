@@ -21,6 +21,7 @@
 #include "studies/closed_loop_study_stats.hpp"
 #include "common/process.hpp"
 #include "scenario/scenario.hpp"
+#include "scenario/scenario_overrides.hpp"
 
 namespace trajfuse::sim {
 
@@ -63,6 +64,8 @@ Json study_inputs(const StudyRequest& r, const StudyPlan& p) {
               {"scenarios_sha256", scen}};
   // Only when given: studies on the built-in harness settings keep their manifest.
   if (!r.sim_config_file.empty()) inputs["sim_config_hash"] = sha256_hex(dump_json(sim_config_to_json(p.sim)));
+  // Only with overrides, so a study without them records what it did before.
+  if (!r.sets.empty()) inputs["sets"] = r.sets;
   return inputs;
 }
 
@@ -87,6 +90,10 @@ void check_same_inputs(const std::string& dir, const Json& now) {
       throw InputError("--out " + dir + ": holds runs made with another " + std::string(key) +
                        " (see " + f.string() + "); use a new --out folder");
     }
+  }
+  if (before.value("sets", nlohmann::json()) != nlohmann::json(now.value("sets", Json()))) {
+    throw InputError("--out " + dir + ": holds runs made with other --set overrides (see " + f.string() +
+                     "); use a new --out folder");
   }
   if (before.contains("scenarios_sha256")) {
     for (const auto& [name, sha] : now["scenarios_sha256"].items()) {
@@ -144,7 +151,9 @@ StudyPlan plan_study(const StudyRequest& r) {
 
   for (const auto& f : r.scenario_files) {
     must_be_file("--scenario", f);
-    const Scenario s = load_scenario(f);  // strict: errors name file:line and key
+    std::vector<ScenarioOverride> overrides;
+    for (const auto& text : r.sets) overrides.push_back(parse_override(text));
+    const Scenario s = load_scenario_with_overrides(f, overrides);  // strict: errors name file:line and key
     if (std::find(p.scenario_names.begin(), p.scenario_names.end(), s.name) != p.scenario_names.end()) {
       throw InputError("--scenario: two scenarios are named '" + s.name + "' (" + f +
                        "); run folders are named after the scenario");
@@ -233,6 +242,7 @@ StudyPlan plan_study(const StudyRequest& r) {
         if (is_variant(v, OnlineVariant::external)) run.argv.insert(run.argv.end(), {"--external", r.external_command});
         if (!r.cache_dir.empty()) run.argv.insert(run.argv.end(), {"--cache-dir", absolute(r.cache_dir)});
         if (r.duration) run.argv.insert(run.argv.end(), {"--duration", format_double(*r.duration)});
+        for (const auto& text : r.sets) run.argv.insert(run.argv.end(), {"--set", text});
         p.runs.push_back(std::move(run));
       }
     }
