@@ -12,14 +12,15 @@ set(TRAJFUSE_PCH_HEADERS
   <map> <memory> <optional> <set> <span> <sstream> <string> <string_view> <vector>
   <Eigen/Core> <nlohmann/json.hpp> <yaml-cpp/yaml.h>)
 
-# GCC 12 keeps the standard library's headers out of its -Warray-bounds and
-# -Wstringop-overflow checks only when they are parsed as text: from a
-# precompiled header, its known false positives inside std::string (GCC bugs
-# 105329, 105651) surface in our code's inlined string concatenations. These two
-# are therefore off in a PCH build; the ASan/UBSan build (README) checks bounds
-# at run time, and -DTRAJFUSE_PCH=OFF builds with them on.
+# GCC 12 keeps the standard library's headers out of its middle-end bounds
+# checks (-Warray-bounds, -Wstringop-overflow, -Wstringop-overread) only when
+# they are parsed as text: from a precompiled header, its known false positives
+# inside std::string (GCC bugs 105329, 105651) surface in our code's inlined
+# string concatenations. These three are therefore off in a PCH build; the
+# ASan/UBSan build (README) checks bounds at run time, and -DTRAJFUSE_PCH=OFF
+# builds with them on.
 if(TRAJFUSE_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(trajfuse_warnings INTERFACE -Wno-array-bounds -Wno-stringop-overflow)
+  target_compile_options(trajfuse_warnings INTERFACE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
 endif()
 
 # trajfuse_precompile(<target> [extra headers...])
