@@ -37,6 +37,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(zstd CONFIG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 

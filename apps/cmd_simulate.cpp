@@ -37,6 +37,7 @@ struct SimulateOptions {
   std::string config;
   std::string cache_dir;
   bool quiet = false;
+  std::string samples_format = "jsonl";
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -108,6 +109,7 @@ int run_simulate(const SimulateOptions& opt) {
   req.seed = static_cast<std::uint64_t>(opt.seed);
   req.out_dir = opt.out;
   req.cache_dir = opt.cache_dir;
+  req.compact_samples = opt.samples_format == "compact";
   const bool terminal = !opt.quiet && ::isatty(STDERR_FILENO);
   const std::string label = req.scenario.name + " seed " + std::to_string(opt.seed);
   if (terminal) {
@@ -157,6 +159,10 @@ void add_simulate_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--cache-dir", opt->cache_dir,
                   "where compiled scenarios are kept (default: $TRAJFUSE_CACHE_DIR or ~/.cache/trajfuse)");
   sub->add_flag("--quiet", opt->quiet, "no progress line even on a terminal");
+  sub->add_option("--samples-format", opt->samples_format,
+                  "jsonl: samples.jsonl; compact: samples.jsonl.zst, about 10x smaller, read by every command "
+                  "(trajfuse export samples gives the JSONL back)")
+      ->check(CLI::IsMember({"jsonl", "compact"}));
   commands.add(sub, [opt] { return run_simulate(*opt); });
 }
 

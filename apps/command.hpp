@@ -30,5 +30,6 @@ void add_regress_command(CLI::App& app, CommandSet& commands);
 void add_sweep_command(CLI::App& app, CommandSet& commands);
 void add_merge_command(CLI::App& app, CommandSet& commands);
 void add_closed_loop_command(CLI::App& app, CommandSet& commands);
+void add_export_command(CLI::App& app, CommandSet& commands);
 
 }  // namespace trajfuse::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   cli::add_sweep_command(app, commands);
   cli::add_merge_command(app, commands);
   cli::add_closed_loop_command(app, commands);
+  cli::add_export_command(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -1,10 +1,13 @@
 #include "eval/evaluation_input.hpp"
 
 #include <fstream>
+#include <memory>
 
 #include "eval/evaluation_json.hpp"
 #include "common/hash.hpp"
 #include "predictor/errors.hpp"
+#include "predictor/sample_compact.hpp"
+#include "predictor/zstd_stream.hpp"
 
 namespace trajfuse {
 
@@ -22,7 +25,9 @@ namespace {
 
 // Calls `on_line(text, line_number)` for every non-blank line, hashing every
 // byte of the file on the way. Reads in large blocks: getline on 100k long
-// lines is measurably slower.
+// lines is measurably slower. A zstd-compressed file (the compact samples,
+// predictor/sample_compact.hpp) is decompressed block by block; the hash is
+// of the file's own bytes.
 template <class OnLine>
 std::string for_each_line(const std::string& path, OnLine on_line) {
   std::ifstream in(path, std::ios::binary);
@@ -31,6 +36,8 @@ std::string for_each_line(const std::string& path, OnLine on_line) {
   std::string carry;
   std::vector<char> block(1 << 22);
   int line = 0;
+  std::unique_ptr<ZstdReader> zstd;
+  std::string decoded;
   auto emit = [&](std::string_view text) {
     ++line;
     if (text.find_first_not_of(" \t\r") == std::string_view::npos) return;
@@ -46,6 +53,16 @@ std::string for_each_line(const std::string& path, OnLine on_line) {
     if (got == 0) break;
     std::string_view chunk(block.data(), got);
     hash.update(chunk);
+    if (line == 0 && carry.empty() && !zstd && has_zstd_magic(chunk)) zstd = std::make_unique<ZstdReader>();
+    if (zstd) {
+      decoded.clear();
+      try {
+        zstd->feed(chunk, decoded);
+      } catch (const InputError& e) {
+        throw InputError(path + ": " + e.what() + " after line " + std::to_string(line));
+      }
+      chunk = decoded;
+    }
     std::size_t start = 0;
     for (std::size_t nl = chunk.find('\n'); nl != std::string_view::npos; nl = chunk.find('\n', start)) {
       if (carry.empty()) {
@@ -60,6 +77,10 @@ std::string for_each_line(const std::string& path, OnLine on_line) {
     carry.append(chunk.substr(start));
   }
   if (in.bad()) throw InputError(path + ": read failed");
+  if (zstd && !zstd->at_frame_end()) {
+    throw InputError(path + ": truncated zstd stream (the file ends inside a compressed frame, after line " +
+                     std::to_string(line) + ")");
+  }
   if (!carry.empty()) emit(carry);
   return hash.hex_digest();
 }
@@ -253,6 +274,7 @@ SampleSet read_eval_samples(const std::string& path) {
   set.file.role = "samples";
   set.file.path = path;
   set.file.sha256 = for_each_line(path, [&](std::string_view text, int line) {
+    if (skip_compact_record(text)) return;  // the compact file's header and lane shapes
     set.records.push_back(parse_eval_sample(text));
     set.file.lines.push_back(line);
   });

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <tuple>
 
+#include "formats/neighbor_grid.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/math.hpp"
 
@@ -216,11 +218,25 @@ class SceneWindows {
 
  private:
 
+  // The grid of the points at `t` (refs, in order), built once per tick:
+  // windows are made tick by tick, so this is the previous call's grid.
+  const NeighborGrid& grid_at(std::int64_t t, const std::vector<PointRef>& refs) const {
+    if (grid_time_ != t || grid_points_.size() != refs.size()) {
+      grid_points_.clear();
+      for (const PointRef& r : refs) grid_points_.push_back(position(track(r.track).points[static_cast<std::size_t>(r.point)]));
+      grid_.build(grid_points_, c_.neighbor_radius);
+      grid_time_ = t;
+    }
+    return grid_;
+  }
+
   void add_neighbors(int self, const TrackPoint& p_now, std::int64_t t_obs, Sample& s) const {
     const auto it = at_time_.find(t_obs);
     if (it == at_time_.end()) return;
+    grid_at(t_obs, it->second).within(position(p_now), candidates_);
     std::vector<std::tuple<double, const std::string*, PointRef>> near;
-    for (const PointRef& other : it->second) {
+    for (const int k : candidates_) {
+      const PointRef& other = it->second[static_cast<std::size_t>(k)];
       if (other.track == self) continue;
       const Track& tr = track(other.track);
       const double d = (position(tr.points[static_cast<std::size_t>(other.point)]) - position(p_now)).norm();
@@ -271,6 +287,10 @@ class SceneWindows {
   std::vector<std::vector<Point2>> observed_;
   std::map<std::int64_t, std::vector<PointRef>> at_time_;
   std::vector<int> ego_tracks_;
+  mutable NeighborGrid grid_;
+  mutable std::vector<Point2> grid_points_;
+  mutable std::int64_t grid_time_ = std::numeric_limits<std::int64_t>::min();
+  mutable std::vector<int> candidates_;
 };
 
 }  // namespace

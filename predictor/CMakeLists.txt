@@ -8,7 +8,7 @@ target_include_directories(trajfuse_predictor PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(trajfuse_predictor
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
-  PRIVATE trajfuse_warnings)
+  PRIVATE trajfuse_warnings zstd::libzstd_shared)
 set_target_properties(trajfuse_predictor PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Installed as trajfuse::predictor (package config: top-level CMakeLists.txt).

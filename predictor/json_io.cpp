@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "predictor/errors.hpp"
+#include "predictor/zstd_stream.hpp"
 
 namespace trajfuse {
 
@@ -98,8 +99,9 @@ JsonlReader::JsonlReader(const std::string& path) : path_(path) {
     in_ = &std::cin;
     path_ = "<stdin>";
   } else {
-    file_ = std::make_unique<std::ifstream>(path);
-    if (!*file_) throw InputError(path + ": cannot open for reading");
+    // A zstd-compressed file (the compact samples) reads as its content.
+    file_ = open_input_file(path);
+    if (!file_ || !*file_) throw InputError(path + ": cannot open for reading");
     in_ = file_.get();
   }
 }

@@ -4,6 +4,7 @@
 
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/sample_reader.hpp"
 
 namespace trajfuse {
 
@@ -215,7 +216,12 @@ std::vector<T> read_jsonl(const std::string& path, Parse parse) {
 }  // namespace
 
 std::vector<Sample> read_samples(const std::string& path) {
-  return read_jsonl<Sample>(path, sample_from_json);
+  // Any samples file: JSONL, zstd-compressed, or compact (predictor/sample_reader.hpp).
+  SampleReader reader(path);
+  std::vector<Sample> out;
+  Sample s;
+  while (reader.next(s)) out.push_back(std::move(s));
+  return out;
 }
 
 std::vector<Prediction> read_predictions(const std::string& path) {

@@ -9,6 +9,8 @@ PACKAGES=(
   # libraries (architecture.md, "Dependencies")
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
+  # compact samples files (samples.jsonl.zst): zstd streams
+  libzstd-dev
   # simulation: libsumo, netgenerate, netconvert
   sumo sumo-tools
   # the second-language forward-pass check and Python tests use Debian's python3

@@ -1,5 +1,7 @@
 #include "sim/lane_graph.hpp"
 
+#include "predictor/lane_cut.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,10 +18,7 @@ LaneGraph::LaneGraph(const std::vector<LaneInfo>& lanes, const MapConfig& config
     Lane l;
     l.id = info.id;
     l.shape = info.shape;
-    l.arc.push_back(0.0);
-    for (std::size_t i = 1; i < l.shape.size(); ++i) {
-      l.arc.push_back(l.arc.back() + (l.shape[i] - l.shape[i - 1]).norm());
-    }
+    l.arc = arc_lengths(l.shape);
     lanes_.push_back(std::move(l));
   }
   std::map<std::string, std::vector<int>> by_edge;
@@ -54,36 +53,52 @@ double LaneGraph::project(const Lane& lane, const Point2& p) const {
   return best_s;
 }
 
-std::vector<Point2> LaneGraph::resample(const Lane& lane, double from, double to) const {
-  std::vector<Point2> pts;
-  auto at = [&](double s) {
-    auto it = std::upper_bound(lane.arc.begin(), lane.arc.end(), s);
-    std::size_t i = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - lane.arc.begin(), 1,
-                                                                        static_cast<std::ptrdiff_t>(lane.arc.size()) - 1));
-    const double seg = lane.arc[i] - lane.arc[i - 1];
-    const double u = seg > 0 ? std::clamp((s - lane.arc[i - 1]) / seg, 0.0, 1.0) : 0.0;
-    return Point2(lane.shape[i - 1] + u * (lane.shape[i] - lane.shape[i - 1]));
-  };
-  const int n = std::max(1, static_cast<int>(std::ceil((to - from) / config_.point_spacing - 1e-9)));
-  for (int k = 0; k <= n; ++k) pts.push_back(at(k == n ? to : from + k * config_.point_spacing));
-  return pts;
-}
+std::vector<LaneCenterline> LaneGraph::lanes_ahead(const TrackPoint& now) const { return lanes_ahead(now, nullptr); }
 
-std::vector<LaneCenterline> LaneGraph::lanes_ahead(const TrackPoint& now) const {
+std::vector<LaneCenterline> LaneGraph::lanes_ahead(const TrackPoint& now, std::vector<LaneCut>* cuts) const {
+  if (cuts != nullptr) cuts->clear();
   const auto it = index_.find(now.lane);
   if (it == index_.end() || config_.range <= 0) return {};
   const Point2 p(now.x, now.y);
 
   // Dijkstra over lanes: `entry` is the distance driven from the vehicle to
   // the lane's start (negative for lanes the vehicle is already alongside).
+  // Per-lane state lives in scratch arrays kept between calls and reset
+  // lane by lane (only the lanes touched), not allocated per vehicle: a city
+  // has thousands of lanes and a call reaches a dozen.
+  struct Scratch {
+    std::vector<double> entry, start;  // start: where along the lane the covered stretch begins
+    std::vector<char> done;
+    std::vector<int> touched;
+  };
+  thread_local Scratch scratch;
   const std::size_t n = lanes_.size();
-  std::vector<double> entry(n, std::numeric_limits<double>::infinity());
-  std::vector<double> start(n, 0.0);  // where along the lane the covered stretch begins
+  if (scratch.entry.size() < n) {
+    scratch.entry.resize(n, std::numeric_limits<double>::infinity());
+    scratch.start.resize(n, 0.0);
+    scratch.done.resize(n, 0);
+  }
+  struct Reset {
+    Scratch& s;
+    ~Reset() {
+      for (int lane : s.touched) {
+        const auto i = static_cast<std::size_t>(lane);
+        s.entry[i] = std::numeric_limits<double>::infinity();
+        s.start[i] = 0.0;
+        s.done[i] = 0;
+      }
+      s.touched.clear();
+    }
+  } reset{scratch};
+  std::vector<double>& entry = scratch.entry;
+  std::vector<double>& start = scratch.start;
+  std::vector<char>& done = scratch.done;
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   auto reach = [&](int lane, double e, double from) {
     const auto i = static_cast<std::size_t>(lane);
     if (e < entry[i]) {
+      if (entry[i] == std::numeric_limits<double>::infinity()) scratch.touched.push_back(lane);
       entry[i] = e;
       start[i] = from;
       queue.emplace(e, lane);
@@ -96,14 +111,13 @@ std::vector<LaneCenterline> LaneGraph::lanes_ahead(const TrackPoint& now) const 
     const double s = project(lanes_[static_cast<std::size_t>(sib)], p);
     reach(sib, -s, s);
   }
-  std::vector<bool> done(n, false);
   std::vector<int> order;
   while (!queue.empty()) {
     const auto [e, lane] = queue.top();
     queue.pop();
     const auto i = static_cast<std::size_t>(lane);
     if (done[i] || e > entry[i]) continue;
-    done[i] = true;
+    done[i] = 1;
     order.push_back(lane);
     const double end = entry[i] + lanes_[i].arc.back();
     if (end >= config_.range) continue;
@@ -121,9 +135,15 @@ std::vector<LaneCenterline> LaneGraph::lanes_ahead(const TrackPoint& now) const 
     const double from = start[i];
     const double to = std::min(l.arc.back(), config_.range - entry[i]);
     if (to - from <= 1e-6 || l.shape.size() < 2) continue;
-    out.push_back({l.id, resample(l, from, to)});
+    out.push_back({l.id, cut_polyline(l.shape, l.arc, from, to, config_.point_spacing)});
+    if (cuts != nullptr) cuts->push_back({l.id, from, to, config_.point_spacing});
   }
   return out;
+}
+
+const std::vector<Point2>* LaneGraph::shape(const std::string& lane) const {
+  const auto it = index_.find(lane);
+  return it == index_.end() ? nullptr : &lanes_[static_cast<std::size_t>(it->second)].shape;
 }
 
 }  // namespace trajfuse::sim

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "formats/windows.hpp"
+#include "predictor/lane_cut.hpp"
 #include "scenario/sim_config.hpp"
 
 namespace trajfuse::sim {
@@ -29,8 +30,14 @@ class LaneGraph : public MapProvider {
   // each clipped to the stretch within range and resampled every
   // `point_spacing` metres (both ends kept). Empty when `now.lane` is unknown.
   std::vector<LaneCenterline> lanes_ahead(const TrackPoint& now) const override;
+  // The same, and in `cuts` (one per lane returned, same order) the cut each
+  // was made with, for the compact samples file.
+  std::vector<LaneCenterline> lanes_ahead(const TrackPoint& now, std::vector<LaneCut>* cuts) const;
 
   std::size_t size() const { return lanes_.size(); }
+  // The full centreline of a lane, or null for an unknown id: what the
+  // compact samples format stores once per lane (predictor/sample_compact.hpp).
+  const std::vector<Point2>* shape(const std::string& lane) const;
 
  private:
   struct Lane {
@@ -41,7 +48,6 @@ class LaneGraph : public MapProvider {
     std::vector<int> siblings; // other lanes of the same (non-internal) edge
   };
   double project(const Lane& lane, const Point2& p) const;
-  std::vector<Point2> resample(const Lane& lane, double from, double to) const;
 
   std::vector<Lane> lanes_;
   std::unordered_map<std::string, int> index_;

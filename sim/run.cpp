@@ -128,7 +128,9 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   using libsumo::Vehicle;
   while (session.time_ms() < end_ms) {
     ego.update(session, session.time_ms());
+    const auto step_start = Clock::now();
     session.step();
+    r.sumo_step_seconds += std::chrono::duration<double>(Clock::now() - step_start).count();
     ++r.steps;
     const std::int64_t t = session.time_ms();
     const bool recording = t >= r.record_start_ms;
@@ -151,7 +153,9 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
     if (recording) {
       stressors.on_step(session, t, count);
       if (recorder.is_tick(t)) {
+        const auto record_start = Clock::now();
         recorder.record(session, t, session.call("", "listing vehicles", [] { return Vehicle::getIDList(); }));
+        r.record_seconds += std::chrono::duration<double>(Clock::now() - record_start).count();
       }
     }
     if (options.progress && t >= next_progress) {

@@ -48,7 +48,9 @@ struct RunResult {
   bool ego_seen = false;
   nlohmann::ordered_json stressors;  // events started per kind
   double compile_seconds = 0.0;
-  double simulate_seconds = 0.0;
+  double simulate_seconds = 0.0;     // the whole loop, the stages below included
+  double sumo_step_seconds = 0.0;    // inside SUMO's own step
+  double record_seconds = 0.0;       // reading every vehicle's state at the recording ticks
 };
 
 // Inserts the scenario's ego (`ego:` with `depart`) once its departure time

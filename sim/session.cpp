@@ -69,6 +69,9 @@ void SumoSession::close() {
   if (!open_) return;
   open_ = false;
   g_session_open = false;
+  // Closing prints SUMO's end-of-run report and router statistics straight
+  // to stdout ("DijkstraRouter answered ..."): they belong in the log.
+  const ScopedOutputCapture capture(log_path_);
   libsumo::Simulation::close();
 }
 

@@ -9,6 +9,7 @@
 
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/sample_compact.hpp"
 #include "predictor/version.hpp"
 #include "common/hash.hpp"
 #include "sim/ego_sample_filter.hpp"
@@ -25,6 +26,7 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kManifest = "manifest.json";
 constexpr const char* kTracks = "tracks.csv";
 constexpr const char* kSamples = "samples.jsonl";
+constexpr const char* kCompactSamples = "samples.jsonl.zst";
 constexpr const char* kTiming = "timing.json";
 constexpr const char* kSumoLog = "sumo.log";
 
@@ -34,7 +36,9 @@ void prepare_out_dir(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw InputError(dir + ": cannot create the output folder: " + ec.message());
-  for (const char* f : {kManifest, kTracks, kSamples, kTiming, kSumoLog}) fs::remove(fs::path(dir) / f, ec);
+  for (const char* f : {kManifest, kTracks, kSamples, kCompactSamples, kTiming, kSumoLog}) {
+    fs::remove(fs::path(dir) / f, ec);
+  }
 }
 
 Json input_files_json(const SumoInputs& in) {
@@ -55,6 +59,26 @@ Json input_files_json(const SumoInputs& in) {
   j["additional"] = additional;
   return j;
 }
+
+// The lane graph as the windows' map, keeping the cuts of its last answer:
+// build_windows asks for the map of a sample just before it emits that
+// sample, so the sink finds that sample's cuts here. The compact writer
+// checks every cut against the points bit for bit, so a mismatch could only
+// cost size, never exactness.
+class CutRecordingMap : public MapProvider {
+ public:
+  explicit CutRecordingMap(const LaneGraph& graph) : graph_(graph) {}
+  std::vector<LaneCenterline> lanes_ahead(const TrackPoint& now) const override {
+    return graph_.lanes_ahead(now, &last_cuts_);
+  }
+  const std::vector<LaneCut>& last_cuts() const { return last_cuts_; }
+
+ private:
+  const LaneGraph& graph_;
+  mutable std::vector<LaneCut> last_cuts_;
+};
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 std::string hostname() {
   char buf[256] = {0};
@@ -88,13 +112,23 @@ SimulateSummary simulate(const SimulateRequest& req) {
 
   const auto t1 = Clock::now();
   write_tracks_csv((out / kTracks).string(), run.tracks);
+  const auto t_tracks = Clock::now();
 
   WindowContext ctx;
   ctx.seed = req.seed;
   ctx.perception = s.perception;
-  ctx.map = &run.lanes;
+  const CutRecordingMap lane_map(run.lanes);
+  ctx.map = &lane_map;
   if (s.ego) ctx.ego_agent = s.ego->id;
-  AtomicFileWriter samples((out / kSamples).string());
+  const char* samples_name = req.compact_samples ? kCompactSamples : kSamples;
+  AtomicFileWriter samples((out / samples_name).string());
+  std::optional<CompactSampleWriter> compact;
+  if (req.compact_samples) {
+    compact.emplace(samples.stream(), [&run](const std::string& lane) { return run.lanes.shape(lane); });
+  }
+  // The sink's own time (serialising, compressing, writing), apart from
+  // building the windows.
+  Clock::duration write_time{};
   // ego.sample_radius: only the targets near the ego, counted as written.
   std::optional<EgoSampleFilter> near_ego;
   if (s.ego && s.ego->sample_radius) near_ego.emplace(run.tracks, s.ego->id, *s.ego->sample_radius);
@@ -105,10 +139,19 @@ SimulateSummary simulate(const SimulateRequest& req) {
       ++kept.samples;
       ++kept.regimes[static_cast<std::size_t>(regime_from_name(sample.regime))];
     }
-    samples.stream() << dump_json(sample_to_json(sample)) << '\n';
+    const auto w0 = Clock::now();
+    if (compact) {
+      compact->write(sample, lane_map.last_cuts());
+    } else {
+      samples.stream() << dump_json(sample_to_json(sample)) << '\n';
+    }
+    write_time += Clock::now() - w0;
   });
   if (near_ego) stats = kept;
+  const auto w0 = Clock::now();
+  if (compact) compact->finish();
   samples.commit();
+  write_time += Clock::now() - w0;
   const auto t2 = Clock::now();
 
   SimulateSummary summary;
@@ -127,6 +170,12 @@ SimulateSummary simulate(const SimulateRequest& req) {
   timing["wall_seconds"] = {{"compile", run.compile_seconds},
                             {"simulate", run.simulate_seconds},
                             {"windows_and_files", std::chrono::duration<double>(t2 - t1).count()},
+                            {"stages",
+                             {{"sumo_step", run.sumo_step_seconds},
+                              {"record", run.record_seconds},
+                              {"tracks_csv", seconds(t_tracks - t1)},
+                              {"windows", seconds(t2 - t_tracks) - seconds(write_time)},
+                              {"samples_write", seconds(write_time)}}},
                             {"total", std::chrono::duration<double>(Clock::now() - t0).count()}};
   timing["simulated_seconds"] = static_cast<double>(run.end_ms - run.begin_ms) / 1000.0;
   timing["steps"] = run.steps;
@@ -154,7 +203,12 @@ SimulateSummary simulate(const SimulateRequest& req) {
                {"end", static_cast<double>(run.end_ms) / 1000.0},
                {"ended_early", run.ended_early}};
   m["files"] = {{"tracks", {{"path", kTracks}, {"format", kTracksCsvFormat}, {"rows", summary.track_points}}},
-                {"samples", {{"path", kSamples}, {"format", kSamplesFormat}, {"count", stats.samples}}},
+                {"samples", req.compact_samples
+                                ? Json{{"path", kCompactSamples},
+                                       {"format", kCompactSamplesFormat},
+                                       {"content", kSamplesFormat},
+                                       {"count", stats.samples}}
+                                : Json{{"path", kSamples}, {"format", kSamplesFormat}, {"count", stats.samples}}},
                 {"timing", kTiming},
                 {"sumo_log", kSumoLog}};
   m["samples"] = kSamplesFormat;

@@ -1,7 +1,8 @@
 #pragma once
 // `trajfuse simulate`: one scenario, one seed -> an output folder with
 //   tracks.csv     every vehicle at every recording tick (formats/tracks_csv.hpp)
-//   samples.jsonl  the windows (formats/windows.hpp), format trajfuse.samples/1
+//   samples.jsonl  the windows (formats/windows.hpp), format trajfuse.samples/1,
+//                  or samples.jsonl.zst, the same compact (predictor/sample_compact.hpp)
 //   timing.json    wall-clock times and host (the only non-deterministic file)
 //   manifest.json  format trajfuse.simulate/1: scenario, seed, SUMO version,
 //                  provenance, counts per regime; written last, so a folder
@@ -28,6 +29,7 @@ struct SimulateRequest {
   std::uint64_t seed = 0;
   std::string out_dir;
   std::string cache_dir;    // default_cache_dir() when empty
+  bool compact_samples = false;  // samples.jsonl.zst instead of samples.jsonl
   std::function<void(const RunProgress&)> progress;
 };
 
