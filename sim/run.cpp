@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <set>
 
+#include "common/cpu_time.hpp"
 #include "predictor/errors.hpp"
 #include "sim/ego_speed_profile.hpp"
 #include "sim/lane_graph_sumo.hpp"
@@ -129,7 +130,9 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   while (session.time_ms() < end_ms) {
     ego.update(session, session.time_ms());
     const auto step_start = Clock::now();
+    const double step_cpu = thread_cpu_seconds();
     session.step();
+    r.sumo_step_cpu_seconds += thread_cpu_seconds() - step_cpu;
     r.sumo_step_seconds += std::chrono::duration<double>(Clock::now() - step_start).count();
     ++r.steps;
     const std::int64_t t = session.time_ms();
@@ -154,7 +157,9 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
       stressors.on_step(session, t, count);
       if (recorder.is_tick(t)) {
         const auto record_start = Clock::now();
+        const double record_cpu = thread_cpu_seconds();
         recorder.record(session, t, session.call("", "listing vehicles", [] { return Vehicle::getIDList(); }));
+        r.record_cpu_seconds += thread_cpu_seconds() - record_cpu;
         r.record_seconds += std::chrono::duration<double>(Clock::now() - record_start).count();
       }
     }

@@ -51,6 +51,8 @@ struct RunResult {
   double simulate_seconds = 0.0;     // the whole loop, the stages below included
   double sumo_step_seconds = 0.0;    // inside SUMO's own step
   double record_seconds = 0.0;       // reading every vehicle's state at the recording ticks
+  double sumo_step_cpu_seconds = 0.0;  // the same two as CPU seconds of this thread
+  double record_cpu_seconds = 0.0;
 };
 
 // Inserts the scenario's ego (`ego:` with `depart`) once its departure time

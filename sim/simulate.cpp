@@ -11,6 +11,7 @@
 #include "predictor/json_io.hpp"
 #include "predictor/sample_compact.hpp"
 #include "predictor/version.hpp"
+#include "common/cpu_time.hpp"
 #include "common/hash.hpp"
 #include "sim/ego_sample_filter.hpp"
 
@@ -111,8 +112,10 @@ SimulateSummary simulate(const SimulateRequest& req) {
   RunResult run = run_scenario(s, req.config, options);
 
   const auto t1 = Clock::now();
+  const double cpu1 = thread_cpu_seconds();
   write_tracks_csv((out / kTracks).string(), run.tracks);
   const auto t_tracks = Clock::now();
+  const double cpu_tracks = thread_cpu_seconds();
 
   WindowContext ctx;
   ctx.seed = req.seed;
@@ -129,6 +132,7 @@ SimulateSummary simulate(const SimulateRequest& req) {
   // The sink's own time (serialising, compressing, writing), apart from
   // building the windows.
   Clock::duration write_time{};
+  double write_cpu = 0.0;
   // ego.sample_radius: only the targets near the ego, counted as written.
   std::optional<EgoSampleFilter> near_ego;
   if (s.ego && s.ego->sample_radius) near_ego.emplace(run.tracks, s.ego->id, *s.ego->sample_radius);
@@ -140,18 +144,23 @@ SimulateSummary simulate(const SimulateRequest& req) {
       ++kept.regimes[static_cast<std::size_t>(regime_from_name(sample.regime))];
     }
     const auto w0 = Clock::now();
+    const double c0 = thread_cpu_seconds();
     if (compact) {
       compact->write(sample, lane_map.last_cuts());
     } else {
       samples.stream() << dump_json(sample_to_json(sample)) << '\n';
     }
+    write_cpu += thread_cpu_seconds() - c0;
     write_time += Clock::now() - w0;
   });
   if (near_ego) stats = kept;
   const auto w0 = Clock::now();
+  const double c0 = thread_cpu_seconds();
   if (compact) compact->finish();
   samples.commit();
+  write_cpu += thread_cpu_seconds() - c0;
   write_time += Clock::now() - w0;
+  const double cpu2 = thread_cpu_seconds();
   const auto t2 = Clock::now();
 
   SimulateSummary summary;
@@ -177,6 +186,12 @@ SimulateSummary simulate(const SimulateRequest& req) {
                               {"windows", seconds(t2 - t_tracks) - seconds(write_time)},
                               {"samples_write", seconds(write_time)}}},
                             {"total", std::chrono::duration<double>(Clock::now() - t0).count()}};
+  // CPU seconds of the same stages: on a shared machine the steadier figure.
+  timing["cpu_seconds"] = {{"sumo_step", run.sumo_step_cpu_seconds},
+                           {"record", run.record_cpu_seconds},
+                           {"tracks_csv", cpu_tracks - cpu1},
+                           {"windows", cpu2 - cpu_tracks - write_cpu},
+                           {"samples_write", write_cpu}};
   timing["simulated_seconds"] = static_cast<double>(run.end_ms - run.begin_ms) / 1000.0;
   timing["steps"] = run.steps;
   timing["vehicle_steps"] = run.vehicle_steps;

@@ -174,13 +174,14 @@ TEST(CompactSamples, PlainJsonlAndZstdCompressedJsonlStillRead) {
 }
 
 // The message must name the file; the type must be InputError (exit 2).
-void expect_input_error_naming(const std::string& path, const std::string& what) {
+// `where` is the file, or "file:line" when the line is known.
+void expect_input_error_naming(const std::string& path, const std::string& what, const std::string& where = "") {
   try {
     read_samples(path);
     ADD_FAILURE() << "no error for " << path;
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind(path, 0), 0U) << msg;
+    EXPECT_EQ(msg.rfind(where.empty() ? path : where, 0), 0U) << msg;
     EXPECT_NE(msg.find(what), std::string::npos) << msg;
   }
 }
@@ -212,14 +213,14 @@ TEST(CompactSamples, UnknownLaneOrFormatIsAnInputErrorNamingTheLine) {
   const std::string sample =
       "{\"id\":\"x\",\"scene\":\"s\",\"history\":[[0,0],[1,0]],\"map\":[{\"lane\":\"q\",\"cut\":[0,4,2]}]}\n";
   write_file(dir.file("lane.jsonl"), header + sample);
-  expect_input_error_naming(dir.file("lane.jsonl") + ":2", "lane 'q'");
+  expect_input_error_naming(dir.file("lane.jsonl"), "lane 'q'", dir.file("lane.jsonl") + ":2");
   write_file(dir.file("fmt.jsonl"), "{\"format\":\"trajfuse.samples-compact/9\"}\n" + sample);
-  expect_input_error_naming(dir.file("fmt.jsonl") + ":1", "samples-compact/9");
+  expect_input_error_naming(dir.file("fmt.jsonl"), "samples-compact/9", dir.file("fmt.jsonl") + ":1");
   // A cut that would ask for 1e12 points.
   write_file(dir.file("big.jsonl"),
              header + "{\"lane_shape\":{\"scene\":\"s\",\"lane\":\"q\",\"points\":[[0,0],[1,0]]}}\n" +
                  "{\"id\":\"x\",\"scene\":\"s\",\"history\":[[0,0],[1,0]],\"map\":[{\"lane\":\"q\",\"cut\":[0,1e6,1e-6]}]}\n");
-  expect_input_error_naming(dir.file("big.jsonl") + ":3", "map.cut");
+  expect_input_error_naming(dir.file("big.jsonl"), "map.cut", dir.file("big.jsonl") + ":3");
 }
 
 TEST(CompactSamples, SkipCompactRecordKnowsHeaderAndLaneLinesOnly) {

@@ -94,7 +94,7 @@ TEST_F(SimulateCompact, ACutShortFileIsExitTwoNamingIt) {
   TempDir dir;
   const std::string bytes = read_file(compact_->file("samples.jsonl.zst"));
   write_file(dir.file("cut.jsonl.zst"), bytes.substr(0, bytes.size() / 2));
-  for (const std::string cmd : {"export samples --in " + dir.file("cut.jsonl.zst") + " --out " + dir.file("x.jsonl"),
+  for (const std::string& cmd : {"export samples --in " + dir.file("cut.jsonl.zst") + " --out " + dir.file("x.jsonl"),
                                 "predict --predictor cv --samples " + dir.file("cut.jsonl.zst") + " --out " +
                                     dir.file("p.jsonl")}) {
     const auto r = run_cli(cmd);
