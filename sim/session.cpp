@@ -70,7 +70,9 @@ void SumoSession::close() {
   open_ = false;
   g_session_open = false;
   // Closing prints SUMO's end-of-run report and router statistics straight
-  // to stdout ("DijkstraRouter answered ..."): they belong in the log.
+  // to stdout ("DijkstraRouter answered ..."), which `--quiet` and callers
+  // reading our stdout must not see. (They do not show up in the log
+  // afterwards; SUMO writes its --error-log file through its own handle.)
   const ScopedOutputCapture capture(log_path_);
   libsumo::Simulation::close();
 }
