@@ -10,6 +10,7 @@
 
 #include "predictor/errors.hpp"
 #include "predictor/path_guard.hpp"
+#include "predictor/zstd_stream.hpp"
 
 namespace trajfuse {
 
@@ -100,8 +101,9 @@ JsonlReader::JsonlReader(const std::string& path) : path_(path) {
     path_ = "<stdin>";
   } else {
     check_input_file(path, "input");
-    file_ = std::make_unique<std::ifstream>(path);
-    if (!*file_) throw InputError(path + ": cannot open for reading");
+    // A zstd-compressed file (the compact samples) reads as its content.
+    file_ = open_input_file(path);
+    if (!file_ || !*file_) throw InputError(path + ": cannot open for reading");
     in_ = file_.get();
   }
 }

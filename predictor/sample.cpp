@@ -5,6 +5,7 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/validation.hpp"
+#include "predictor/sample_reader.hpp"
 
 namespace trajfuse {
 
@@ -226,11 +227,25 @@ std::vector<T> read_jsonl(const std::string& path, const SampleShape& shape, Par
 }  // namespace
 
 std::vector<Sample> read_samples(const std::string& path, const SampleShape& shape) {
-  return read_jsonl<Sample>(path, shape, sample_from_json, [](const Sample& s, ShapeCheck& c) {
-    c.history(s.history.size());
-    c.future(s.future.size());
-    c.dt(s.dt);
-  });
+  // Any samples file: JSONL, zstd-compressed, or compact (predictor/sample_reader.hpp),
+  // every record checked against the file's shape (predictor/validation.hpp), ids unique.
+  SampleReader reader(path);
+  std::vector<Sample> out;
+  ShapeCheck check(shape);
+  UniqueIds ids;
+  Sample s;
+  while (reader.next(s)) {
+    try {
+      check.history(s.history.size());
+      check.future(s.future.size());
+      check.dt(s.dt);
+      ids.add(s.id, reader.line_number());
+    } catch (const InputError& e) {
+      throw InputError(reader.where() + ": " + e.what());
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
 }
 
 std::vector<Prediction> read_predictions(const std::string& path, const SampleShape& shape) {
