@@ -151,7 +151,9 @@ TEST(CompactSamples, ACutThatDoesNotReproduceItsPointsIsStoredAsPoints) {
 
 TEST(CompactSamples, ConcatenatedFilesReadAsBothInOrder) {
   TempDir dir;
-  const auto a = make_samples(10, 3), b = make_samples(12, 4);
+  const auto a = make_samples(10, 3);
+  auto b = make_samples(12, 4);
+  for (auto& c : b) c.sample.id = "b/" + c.sample.id;  // a samples file's ids are unique (docs/validation.md)
   write_compact(dir.file("a.zst"), a);
   write_compact(dir.file("b.zst"), b);
   write_file(dir.file("ab.zst"), read_file(dir.file("a.zst")) + read_file(dir.file("b.zst")));
