@@ -10,7 +10,6 @@
 
 #include "closedloop/closed_loop_config.hpp"
 #include "common/hash.hpp"
-#include "eval/eval_config.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
@@ -136,14 +135,12 @@ StressResult aggregate_stress(const StressConfig& c, const std::vector<std::stri
   const SweepConfig sweep = stress_sweep(c, "b", "f", "");
   const std::vector<SweepJob> jobs = expand_grid(sweep);
   const ClosedLoopConfig cl;
-  const EvalConfig ev;
   StudyScoring scoring;
   scoring.tick = cl.tick;
   scoring.warnings = cl.warnings;
   scoring.bootstrap_resamples = c.bootstrap_resamples;
   scoring.bootstrap_seed = c.bootstrap_seed;
   scoring.bootstrap_confidence = c.confidence;
-  (void)ev;
 
   StressResult out;
   out.variants = c.variants;
