@@ -5,6 +5,7 @@
 
 #include "apps/command.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/path_guard.hpp"
 #include "predictor/sample_reader.hpp"
 
 namespace trajfuse::cli {
@@ -17,6 +18,8 @@ struct ExportOptions {
 };
 
 int run_export_samples(const ExportOptions& opt) {
+  // Checked before reading a byte: --out must not be --in, a FIFO, a device or a link.
+  PathGuard().input("--in", opt.in).output_file("--out", opt.out).check();
   // Streams: a city's samples do not fit in memory as Sample values.
   SampleReader reader(opt.in);
   AtomicFileWriter out(opt.out);

@@ -55,6 +55,19 @@ TEST(HostileOutputs, AnOutputEqualToAnInputIsRefused) {
   EXPECT_EQ(test::read_file(dir.file("s.jsonl")), samples);
 }
 
+TEST(HostileOutputs, ExportIntoItsOwnInputOrAFifoIsRefused) {
+  TempDir dir;
+  const std::string samples = good_samples();
+  test::write_file(dir.file("s.jsonl"), samples);
+  auto r = run("export samples --in " + dir.file("s.jsonl") + " --out " + dir.file("./s.jsonl"));
+  expect_refused(r, {"--out", "same file as --in"});
+  EXPECT_EQ(test::read_file(dir.file("s.jsonl")), samples);
+  ASSERT_EQ(::mkfifo(dir.file("fifo").c_str(), 0600), 0);
+  r = run("export samples --in " + dir.file("s.jsonl") + " --out " + dir.file("fifo"));
+  expect_refused(r, {dir.file("fifo"), "--out", "FIFO"});
+  EXPECT_TRUE(fs::is_fifo(dir.file("fifo")));
+}
+
 TEST(HostileOutputs, TrainFusionTimingIntoAMissingFolderFailsBeforeTraining) {
   TempDir dir;
   test::write_file(dir.file("s.jsonl"), good_samples());
