@@ -402,7 +402,7 @@ TickWorld ClosedLoopSimulation::Impl::gather_world(std::int64_t t, const std::ve
   w.path = read_ego_path(*session, ego_id, ego, config.planner.lookahead_path);
   // The others within the radius of the ego (centre to centre), as recorded now.
   std::map<std::string, Point2> centres;
-  std::vector<std::string> agents;
+  std::vector<NearAgent> agents;
   for (const auto& id : ids) {
     const Track* tr = recorder->current_track(id);
     if (!tr || tr->points.empty() || tr->points.back().t_ms != t) continue;
@@ -410,12 +410,11 @@ TickWorld ClosedLoopSimulation::Impl::gather_world(std::int64_t t, const std::ve
   }
   for (const auto& [id, c] : centres) {
     if (id == ego_id || (c - ego.situation.position).norm() > config.warnings.radius) continue;
-    w.agent_ids.push_back(id);
-    agents.push_back(recorder->current_track(id)->agent);
+    agents.push_back({id, recorder->current_track(id)->agent});
   }
   const TrackSet near = nearby_tracks(*recorder, ids, centres, ego.situation.position,
                                       config.warnings.radius + sim.windows.neighbor_radius);
-  w.samples = build_live_samples(near, t, agents, wcfg, wctx);
+  gather_live_samples(w, near, agents, wcfg, wctx);
   // The others' context includes the ego's nominal plan (as in the training samples).
   const std::vector<Point2> nominal = controller->plan(ego.situation, w.path, std::numeric_limits<double>::infinity());
   for (auto& s : w.samples) s.ego_future = nominal;

@@ -1,8 +1,28 @@
 #include "closedloop/closed_loop_tick.hpp"
 
 #include <algorithm>
+#include <map>
+
+#include "predictor/errors.hpp"
 
 namespace trajfuse::sim {
+
+void gather_live_samples(TickWorld& world, const TrackSet& tracks, const std::vector<NearAgent>& near,
+                         const WindowConfig& config, const WindowContext& context) {
+  std::vector<std::string> agents;
+  std::map<std::string, std::string> vehicle_of;
+  for (const NearAgent& a : near) {
+    agents.push_back(a.agent);
+    vehicle_of.emplace(a.agent, a.vehicle);
+  }
+  world.samples = build_live_samples(tracks, world.t_ms, agents, config, context);
+  world.agent_ids.clear();
+  for (const Sample& s : world.samples) {
+    const auto it = vehicle_of.find(s.agent);
+    if (it == vehicle_of.end()) throw RuntimeFailure("a live sample of agent '" + s.agent + "' that was not asked for");
+    world.agent_ids.push_back(it->second);
+  }
+}
 
 OnlinePrediction::Source history_source(int points, int history) {
   if (points >= history) return OnlinePrediction::Source::full;

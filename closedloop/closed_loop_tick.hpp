@@ -16,6 +16,7 @@
 
 #include "closedloop/closed_loop_output.hpp"
 #include "closedloop/ego_controller.hpp"
+#include "formats/windows.hpp"
 #include "predictor/online_chain.hpp"
 #include "predictor/sample.hpp"
 
@@ -29,6 +30,21 @@ struct TickWorld {
   std::vector<Sample> samples;         // the others within warnings.radius (live samples)
   std::vector<std::string> agent_ids;  // the vehicle id of each sample, same order
 };
+
+// A vehicle near the ego: its SUMO id and the agent id of its current track
+// (they differ once a vehicle was re-inserted after a teleport).
+struct NearAgent {
+  std::string vehicle;
+  std::string agent;
+};
+
+// Fills world.samples with the live samples of `near` at world.t_ms, from
+// `tracks`, and world.agent_ids with the vehicle id of each. A vehicle
+// without a point at t - latency (it appeared less than the perception
+// latency ago) gets no sample, so the ids are taken from the samples that
+// were built, never paired with `near` by position.
+void gather_live_samples(TickWorld& world, const TrackSet& tracks, const std::vector<NearAgent>& near,
+                         const WindowConfig& config, const WindowContext& context);
 
 // The branch the online chain takes for an agent with `points` of `history`
 // points (online_chain.hpp): the same for every variant on the same traffic.

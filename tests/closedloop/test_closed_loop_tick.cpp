@@ -199,5 +199,44 @@ TEST(ClosedLoopTick, RunBookCountsThePredictedAgentsBySource) {
   EXPECT_EQ(book.log().ticks.size(), 1u);
 }
 
+// A track sampled every 0.5 s from `first_ms` to `last_ms`, moving along x at 10 m/s.
+Track moving_track(const std::string& agent, std::int64_t first_ms, std::int64_t last_ms) {
+  Track t;
+  t.scene = "scene";
+  t.agent = agent;
+  for (std::int64_t ms = first_ms; ms <= last_ms; ms += 500) {
+    TrackPoint p;
+    p.t_ms = ms;
+    p.x = 10.0 * static_cast<double>(ms) / 1000.0;
+    t.points.push_back(p);
+  }
+  return t;
+}
+
+TEST(ClosedLoopTick, LiveSampleIdsFollowTheSamplesWhenANewVehicleHasNoObservationYet) {
+  // "b#0" appeared at 4.0 s; with 0.5 s of latency it has no point at 3.5 s,
+  // so it gets no sample. It is listed first: pairing ids with samples by
+  // position would give a's sample b's id.
+  const TrackSet tracks = {moving_track("a#0", 0, 4000), moving_track("b#0", 4000, 4000)};
+  const std::vector<NearAgent> near = {{"b", "b#0"}, {"a", "a#0"}};
+  WindowContext context;
+  context.perception.latency = 0.5;
+  TickWorld world;
+  world.t_ms = 4000;
+  gather_live_samples(world, tracks, near, WindowConfig{}, context);
+  ASSERT_EQ(world.samples.size(), 1u);
+  EXPECT_EQ(world.samples[0].agent, "a#0");
+  EXPECT_EQ(world.agent_ids, std::vector<std::string>{"a"});
+  // The history ends at the observation time, 3.5 s: x = 35 m.
+  EXPECT_DOUBLE_EQ(world.samples[0].history.back().x(), 35.0);
+
+  // Without latency both have a sample, in the order asked for.
+  context.perception.latency = 0.0;
+  gather_live_samples(world, tracks, near, WindowConfig{}, context);
+  ASSERT_EQ(world.samples.size(), 2u);
+  EXPECT_EQ(world.samples[0].agent, "b#0");
+  EXPECT_EQ(world.agent_ids, (std::vector<std::string>{"b", "a"}));
+}
+
 }  // namespace
 }  // namespace trajfuse::sim
