@@ -15,6 +15,8 @@ option(TRAJFUSE_WERROR "Treat warnings as errors" ON)
 option(TRAJFUSE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TRAJFUSE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TRAJFUSE_WITH_SUMO "Build the SUMO harness (sim/), needs libsumo" ON)
+# libFuzzer targets of every reader (tests/fuzz/README.md, `make fuzz`): clang only.
+option(TRAJFUSE_FUZZ "Build the libFuzzer targets (clang), every library instrumented" OFF)
 # Python bindings (python/): on by default where pybind11, Python 3 headers and numpy are installed.
 include(${CMAKE_CURRENT_SOURCE_DIR}/python/detect_python.cmake)
 option(TRAJFUSE_PYTHON "Build the trajfuse Python module (pybind11)" ${TRAJFUSE_PYTHON_AVAILABLE})
@@ -29,9 +31,17 @@ target_compile_options(trajfuse_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 if(TRAJFUSE_WERROR)
   target_compile_options(trajfuse_warnings INTERFACE -Werror)
 endif()
-if(TRAJFUSE_SANITIZE)
+if(TRAJFUSE_SANITIZE OR TRAJFUSE_FUZZ)
   target_compile_options(trajfuse_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(trajfuse_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(TRAJFUSE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TRAJFUSE_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++): libFuzzer is clang's")
+  endif()
+  # Coverage instrumentation everywhere; the fuzzer's main only in tests/fuzz.
+  target_compile_options(trajfuse_warnings INTERFACE -fsanitize=fuzzer-no-link
+    -fno-sanitize-recover=undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -95,6 +105,9 @@ install(FILES ${CMAKE_BINARY_DIR}/generated/trajfuseConfig.cmake
 if(TRAJFUSE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(TRAJFUSE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(TRAJFUSE_BUILD_BENCH)
   add_subdirectory(bench)

@@ -6,7 +6,16 @@ BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps configure build demo test bench clean
+# The libFuzzer targets (tests/fuzz/README.md): a clang build without SUMO,
+# every library instrumented (coverage, ASan, UBSan), unity-built to keep it short.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_TIME ?= 600
+FUZZ_FLAGS = -DCMAKE_CXX_COMPILER=clang++ -DTRAJFUSE_FUZZ=ON -DTRAJFUSE_WITH_SUMO=OFF \
+  -DTRAJFUSE_BUILD_TESTS=OFF -DTRAJFUSE_BUILD_BENCH=OFF -DTRAJFUSE_PYTHON=OFF -DTRAJFUSE_WERROR=OFF \
+  -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" \
+  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16
+
+.PHONY: deps configure build demo test bench fuzz fuzz-build clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -27,6 +36,13 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 	$(BUILD)/apps/trajfuse regress --suite configs/regression.yaml \
 	  --reference results/reference/regression.json --out $(BUILD)/regress
+
+fuzz-build: deps
+	@if [ ! -f $(FUZZ_BUILD)/CMakeCache.txt ]; then cmake -S . -B $(FUZZ_BUILD) -G Ninja $(FUZZ_FLAGS); fi
+	cmake --build $(FUZZ_BUILD) --target fuzz_targets -j$(JOBS)
+
+fuzz: fuzz-build
+	bash scripts/run-fuzz.sh $(FUZZ_BUILD) $(FUZZ_TIME)
 
 bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b; done

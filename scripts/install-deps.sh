@@ -17,6 +17,8 @@ PACKAGES=(
   python3 python3-numpy python3-pytest
   # the Python module (python/, docs/python.md) builds with pybind11 against Debian's python3
   pybind11-dev python3-dev
+  # the libFuzzer targets (tests/fuzz, make fuzz): clang and its fuzzer/sanitizer runtimes
+  clang libclang-rt-14-dev
   # the Slurm integration test (tests/slurm) starts a one-node cluster of its own
   slurm-wlm munge
 )

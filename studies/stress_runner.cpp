@@ -57,7 +57,7 @@ void write_split(const SweepConfig& sweep, const std::string& sim_out, const std
   AtomicFileWriter out(path);
   for (const auto& [family, file] : sweep.scenarios) {
     for (auto seed : seeds) {
-      const auto it = std::find_if(jobs.begin(), jobs.end(), [&](const SweepJob& j) { return j.scenario == family && j.seed == seed; });
+      const auto it = std::find_if(jobs.begin(), jobs.end(), [&, &name = family](const SweepJob& j) { return j.scenario == name && j.seed == seed; });
       const std::string samples = join(job_dir(sim_out, *it), "samples.jsonl");
       std::ifstream in(samples, std::ios::binary);
       if (!in) throw RuntimeFailure(samples + ": cannot read the training simulation's samples");

@@ -131,7 +131,7 @@ bool matches(const SweepJob& j, const Assignment& pattern) {
     } else if (k == "variant") {
       if (j.variant != v) return false;
     } else {
-      const auto it = std::find_if(j.params.begin(), j.params.end(), [&](const auto& kv) { return kv.first == k; });
+      const auto it = std::find_if(j.params.begin(), j.params.end(), [&key = k](const auto& kv) { return kv.first == key; });
       if (it == j.params.end() || it->second != v) return false;
     }
   }
@@ -287,7 +287,7 @@ SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& n
       if (k == "scenario") {
         known = scenario_names.count(v) > 0;
       } else if (k == "seed") {
-        known = std::any_of(c.seeds.begin(), c.seeds.end(), [&](std::int64_t s) { return std::to_string(s) == v; });
+        known = std::any_of(c.seeds.begin(), c.seeds.end(), [&value = v](std::int64_t s) { return std::to_string(s) == value; });
       } else if (k == "variant") {
         known = std::find(c.variants.begin(), c.variants.end(), v) != c.variants.end();
       } else {

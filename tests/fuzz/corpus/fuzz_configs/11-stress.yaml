@@ -1,0 +1,75 @@
+# `trajfuse stress` (docs/stress.md): difficulty-graded conflict families in
+# closed loop. Every family is a scenario file and one difficulty key (a
+# scenario key path, as `closed-loop --set key=value`), its admissible range
+# and its levels from easy to hard; every family x level x seed x variant is
+# one ordinary `trajfuse closed-loop` run of `duration` s.
+format: trajfuse.stress-config/1
+name: stress
+seeds: "1..20"
+variants: [none, cv, ekf_mean, baseline, fused, oracle]
+duration: 25                 # s recorded per run; every conflict is over by then
+oracle_iterations: 4         # the oracle's fixed point (docs/closed_loop.md); 4 reach it on these scenes
+# baseline and fused are trained by the command on the families' own traffic
+# (their scenarios at the default keys), seeds disjoint from the stress seeds.
+training:
+  seeds: [1001, 1002]
+  heldout_seeds: [1003]
+  duration: 60
+# checkpoints: {baseline: context_net.json, fusion: fusion.json}   # instead of training
+families:
+  lead_brake:
+    scenario: ../scenarios/conflict_highway_brake.yaml
+    description: "A car cuts in 3 m ahead of the ego and brakes (the foresight control's conflict)."
+    parameter: stressors.ego_events.0.brake_decel
+    label: "lead braking deceleration (m/s^2)"
+    range: [0, 9]
+    levels: [2, 3.5, 5, 6.5, 8, 9]
+    quick_levels: [2, 5, 9]
+  cut_in_gap:
+    scenario: ../scenarios/conflict_highway_cut_in.yaml
+    description: "A car cuts in ahead of the ego and brakes to 8 m/s slower; the gap it cuts in at shrinks."
+    parameter: stressors.ego_events.0.gap
+    label: "cut-in gap (m)"
+    range: [0, 40]
+    levels: [20, 14, 10, 7, 4, 2]
+    quick_levels: [20, 7, 2]
+  merge_squeeze:
+    scenario: ../scenarios/conflict_merge_cut_in.yaml
+    description: "On the merge, a car squeezes in 2 m ahead and brakes; it cuts in ever slower than the ego."
+    parameter: stressors.ego_events.0.cut_speed_delta
+    label: "speed of the cut-in relative to the ego (m/s)"
+    range: [-12, 4]
+    levels: [2, 0, -2, -4, -6, -8]
+    quick_levels: [2, -2, -8]
+  red_light_runner:
+    scenario: ../scenarios/conflict_urban_red_light.yaml
+    description: "A car runs its red light across the ego's path; it arrives ever closer to the ego's own arrival."
+    parameter: stressors.ego_events.0.arrival_offset
+    label: "runner's arrival after the ego's (s)"
+    range: [-10, 10]
+    levels: [3, 2, 1.5, 1, 0.5, 0]
+    quick_levels: [3, 1, 0]
+  lead_two_stage_brake:
+    scenario: ../scenarios/conflict_lead_two_stage_brake.yaml
+    description: "A leader 12 m ahead brakes gently (1.5 m/s^2 for 3 s), then harder: the regime shows in its history."
+    parameter: stressors.ego_events.0.brake_decel
+    label: "second-stage deceleration (m/s^2)"
+    range: [0, 9]
+    levels: [3, 4.5, 6, 7, 8, 9]
+    quick_levels: [3, 6, 9]
+quick:                       # --quick: a first look in under 2 minutes
+  seeds: [1, 2]
+  variants: [cv, fused, oracle]
+  families: [lead_brake, lead_two_stage_brake]
+  training: {seeds: [1001], heldout_seeds: [1003], duration: 20, baseline_epochs: 3, fusion_epochs: 3}
+bootstrap: {resamples: 1000, seed: 20, confidence: 0.95}
+job:
+  timeout: 300               # s per run (the oracle's iterations included)
+  retries: 1
+slurm:
+  shards: 4
+  cpus_per_task: 2
+  mem: 2G
+  time: "01:00:00"
+  merge_mem: 1G
+  merge_time: "00:15:00"
