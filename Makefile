@@ -1,21 +1,24 @@
 # The README's two commands. Each installs what is missing, builds, then runs.
 #   make demo   set-up + the main job (`trajfuse run`, configs/run.yaml) on its built-in default
-#   make test   set-up + every test (unit, integration, Python) via ctest, then the
-#               regression gate (`trajfuse regress`, configs/regression.yaml)
+#   make test   set-up + every test (unit, integration, Python) via ctest, the
+#               regression gate (`trajfuse regress`, configs/regression.yaml), then the
+#               sanitizer build's unit tests and 10 s of every fuzz target
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-# The libFuzzer targets (tests/fuzz/README.md): a clang build without SUMO,
-# every library instrumented (coverage, ASan, UBSan), unity-built to keep it short.
-FUZZ_BUILD ?= build-fuzz
+# The sanitizer build (tests/fuzz/README.md): clang, no SUMO, every library
+# instrumented for ASan, UBSan and libFuzzer's coverage, unity-built (a few
+# large translation units) to keep it short. It holds the fuzz targets and the
+# unit tests that need no SUMO (test_predictor, test_eval, the CLI they run).
+SAN_BUILD ?= build-san
 FUZZ_TIME ?= 600
-FUZZ_FLAGS = -DCMAKE_CXX_COMPILER=clang++ -DTRAJFUSE_FUZZ=ON -DTRAJFUSE_WITH_SUMO=OFF \
-  -DTRAJFUSE_BUILD_TESTS=OFF -DTRAJFUSE_BUILD_BENCH=OFF -DTRAJFUSE_PYTHON=OFF -DTRAJFUSE_WERROR=OFF \
+SAN_FLAGS = -DCMAKE_CXX_COMPILER=clang++ -DTRAJFUSE_FUZZ=ON -DTRAJFUSE_WITH_SUMO=OFF \
+  -DTRAJFUSE_BUILD_BENCH=OFF -DTRAJFUSE_PYTHON=OFF -DTRAJFUSE_WERROR=OFF \
   -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" \
   -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16
 
-.PHONY: deps configure build demo test bench fuzz fuzz-build clean
+.PHONY: deps configure build demo test bench san-build fuzz clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -32,20 +35,23 @@ build: configure
 demo: build
 	$(BUILD)/apps/trajfuse run --config configs/run.yaml --out results/runs/default
 
-test: build
+test: build san-build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 	$(BUILD)/apps/trajfuse regress --suite configs/regression.yaml \
 	  --reference results/reference/regression.json --out $(BUILD)/regress
+	$(SAN_BUILD)/tests/test_predictor --gtest_brief=1
+	$(SAN_BUILD)/tests/test_eval --gtest_brief=1
+	bash scripts/run-fuzz.sh $(SAN_BUILD) 10
 
-fuzz-build: deps
-	@if [ ! -f $(FUZZ_BUILD)/CMakeCache.txt ]; then cmake -S . -B $(FUZZ_BUILD) -G Ninja $(FUZZ_FLAGS); fi
-	cmake --build $(FUZZ_BUILD) --target fuzz_targets -j$(JOBS)
+san-build: deps
+	@if [ ! -f $(SAN_BUILD)/CMakeCache.txt ]; then cmake -S . -B $(SAN_BUILD) -G Ninja $(SAN_FLAGS); fi
+	cmake --build $(SAN_BUILD) --target fuzz_targets test_predictor test_eval -j$(JOBS)
 
-fuzz: fuzz-build
-	bash scripts/run-fuzz.sh $(FUZZ_BUILD) $(FUZZ_TIME)
+fuzz: san-build
+	bash scripts/run-fuzz.sh $(SAN_BUILD) $(FUZZ_TIME)
 
 bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b; done
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SAN_BUILD)

@@ -19,6 +19,8 @@ PACKAGES=(
   pybind11-dev python3-dev
   # the libFuzzer targets (tests/fuzz, make fuzz): clang and its fuzzer/sanitizer runtimes
   clang libclang-rt-14-dev
+  # compiler cache for developers' incremental builds (Makefile uses it when present)
+  ccache
   # the Slurm integration test (tests/slurm) starts a one-node cluster of its own
   slurm-wlm munge
 )
