@@ -10,7 +10,16 @@
 #include "predictor/fusion_pipeline.hpp"
 #include "tests/predictor/test_fusion_fixture.hpp"
 
-#if !defined(__SANITIZE_ADDRESS__)
+// GCC says __SANITIZE_ADDRESS__; clang 14 says only __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define TRAJFUSE_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TRAJFUSE_UNDER_ASAN 1
+#endif
+#endif
+
+#if !defined(TRAJFUSE_UNDER_ASAN)
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t n, std::size_t size);
@@ -41,7 +50,7 @@ void* realloc(void* p, std::size_t size) {
 namespace trajfuse {
 namespace {
 
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(TRAJFUSE_UNDER_ASAN)
 struct CountAllocations {
   CountAllocations() {
     g_allocations = 0;
