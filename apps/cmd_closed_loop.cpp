@@ -45,6 +45,7 @@ struct ClosedLoopOptions {
   std::string replay;
   std::string oracle_truth;
   int oracle_iterations = 10;
+  double run_timeout = sim::kDefaultChildTimeout;  // s per child run (study runs, oracle iterations)
   bool quiet = false;
 };
 
@@ -76,6 +77,7 @@ std::string oracle_fixed_point(const ClosedLoopOptions& opt, const sim::PlannedR
   for (const auto& text : opt.sets) req.base_argv.insert(req.base_argv.end(), {"--set", text});
   req.work_dir = (fs::path(opt.out) / "oracle_iterations").string();
   req.max_iterations = opt.oracle_iterations;
+  req.limits.timeout = opt.run_timeout;
   const sim::OracleIterationResult res = sim::iterate_oracle(req);
   o.oracle_iterations = res.iterations + 1;  // the run about to be made is one more
   if (!res.converged && !opt.quiet) {
@@ -134,6 +136,7 @@ int run_closed_loop_command(const ClosedLoopOptions& opt) {
   req.duration = opt.duration;
   req.sets = opt.sets;
   req.executable = self_executable();
+  req.run_timeout = opt.run_timeout;
   if (!opt.quiet) req.progress = [](const std::string& line) { std::cerr << "trajfuse closed-loop: " << line << '\n'; };
   const sim::StudyPlan plan = sim::plan_study(req);  // everything validated before anything runs
 
@@ -170,6 +173,9 @@ void add_closed_loop_command(CLI::App& app, CommandSet& commands) {
       ->delimiter(',');
   sub->add_option("--out", opt->out, "output folder (a run folder for one run, else the study folder)")->required();
   sub->add_option("--jobs", opt->jobs, "runs at once, each its own process (default 1)");
+  sub->add_option("--run-timeout", opt->run_timeout,
+                  "s per run (and per oracle iteration), each a child process whose process group is then killed "
+                  "(default 1800)");
   sub->add_option("--config", opt->config, "closed-loop config YAML (default: built-in, = configs/closed_loop.yaml)");
   sub->add_option("--sim-config", opt->sim_config,
                   "harness config YAML (default: built-in, = configs/sim.yaml), as for trajfuse simulate");

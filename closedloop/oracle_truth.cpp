@@ -62,7 +62,7 @@ double max_forecast_error(const std::vector<OracleForecast>& forecasts, const Tr
 }  // namespace trajfuse::sim
 
 #include "predictor/json_io.hpp"
-#include "common/process.hpp"
+#include "common/child_runner.hpp"
 #include "predictor/online_chain.hpp"
 
 namespace trajfuse::sim {
@@ -79,12 +79,10 @@ OracleIterationResult iterate_oracle(const OracleIterationRequest& request) {
     const OnlineVariant v = k == 0 ? OnlineVariant::none : OnlineVariant::oracle;
     argv.insert(argv.end(), {"--out", dir, "--quiet", "--predictor", to_string(v)});
     if (k > 0) argv.insert(argv.end(), {"--oracle-truth", result.last_dir, "--oracle-iterations", "0"});
-    const std::string log = dir + ".log";
-    const int code = run_process(argv, log);
-    if (code != 0) {
-      throw RuntimeFailure("oracle iteration " + std::to_string(k) + " failed (exit " + std::to_string(code) +
-                           "): " + last_error_line(log) + " (log " + log + ")");
-    }
+    const ChildRun child{
+        .name = "oracle iteration " + std::to_string(k), .argv = argv, .log = dir + ".log", .limits = request.limits};
+    const ChildOutcome outcome = run_child(child);
+    if (!outcome.ok()) throw RuntimeFailure(child_failure(child, outcome));
     result.last_dir = dir;
     if (k == 0) continue;
     result.iterations = k;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/child_runner.hpp"
 #include "formats/tracks_csv.hpp"
 #include "predictor/types.hpp"
 
@@ -68,6 +69,7 @@ struct OracleIterationRequest {
   std::string work_dir;                // iteration k goes to work_dir/<k>, its log to work_dir/<k>.log
   int max_iterations = 10;
   double tolerance_m = 1e-3;
+  ChildLimits limits;                  // per iteration (closed-loop --run-timeout)
 };
 struct OracleIterationResult {
   std::string last_dir;   // the last iteration's run folder (the truth of the final run)
@@ -76,7 +78,8 @@ struct OracleIterationResult {
   bool converged = false;
 };
 // work_dir starts empty and keeps only the last iteration's folder.
-// RuntimeFailure naming the iteration and its log's error line when a child fails.
+// RuntimeFailure naming the iteration, its log's error line and its rerun
+// command when a child fails or times out (common/child_runner.hpp).
 OracleIterationResult iterate_oracle(const OracleIterationRequest& request);
 
 }  // namespace trajfuse::sim

@@ -3,11 +3,12 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <deque>
 #include <cstring>
 #include <cstdio>
@@ -16,37 +17,38 @@
 
 #include "predictor/errors.hpp"
 
-extern char** environ;
-
 namespace trajfuse::sim {
 
-int run_process(const std::vector<std::string>& argv, const std::string& log_path) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
+namespace {
 
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    // SUMO's tools are the programs users most often lack; say where they come from.
-    const std::string name = argv[0].substr(argv[0].find_last_of('/') + 1);
-    const bool sumo_tool = name == "netconvert" || name == "netgenerate" || name == "sumo" || name == "duarouter";
-    throw RuntimeFailure("cannot run '" + argv[0] + "': " + std::strerror(rc) +
-                         (sumo_tool ? " (it comes with the Debian package sumo)" : ""));
+// argv[0] as execv needs it: a path as given, a bare name looked up in PATH,
+// here in the parent, so that a missing program is a clear error of ours
+// rather than exit 127 of a child.
+std::string resolve_program(const std::string& name) {
+  auto usable = [](const std::string& p) { return ::access(p.c_str(), X_OK) == 0; };
+  int error = ENOENT;
+  if (name.find('/') != std::string::npos) {
+    if (usable(name)) return name;
+    error = errno;
+  } else {
+    const char* env = std::getenv("PATH");
+    const std::string path = env && *env ? env : "/usr/local/bin:/usr/bin:/bin";
+    for (std::size_t at = 0; at <= path.size();) {
+      const std::size_t colon = std::min(path.find(':', at), path.size());
+      const std::string dir = colon == at ? "." : path.substr(at, colon - at);
+      const std::string candidate = dir + "/" + name;
+      if (usable(candidate)) return candidate;
+      at = colon + 1;
+    }
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw RuntimeFailure("waiting for '" + argv[0] + "' failed: " + std::strerror(errno));
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  // SUMO's tools are the programs users most often lack; say where they come from.
+  const std::string base = name.substr(name.find_last_of('/') + 1);
+  const bool sumo_tool = base == "netconvert" || base == "netgenerate" || base == "sumo" || base == "duarouter";
+  throw RuntimeFailure("cannot run '" + name + "': " + std::strerror(error) +
+                       (sumo_tool ? " (it comes with the Debian package sumo)" : ""));
 }
+
+}  // namespace
 
 std::string last_error_line(const std::string& path) {
   std::ifstream in(path);
@@ -97,28 +99,36 @@ ScopedOutputCapture::~ScopedOutputCapture() {
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) {
   // Everything the child touches is prepared before fork(): after it only
   // async-signal-safe calls are allowed.
+  if (argv.empty()) throw RuntimeFailure("no program to run");
+  const std::string program = resolve_program(argv[0]);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // Opened here (close-on-exec; dup2 in the child clears that for 1 and 2):
+  // a log that cannot be written is the parent's error, not a silent child.
+  const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log < 0) throw RuntimeFailure(log_path + ": cannot open the log of '" + argv[0] + "': " + std::strerror(errno));
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) throw RuntimeFailure("cannot start '" + argv[0] + "': " + std::strerror(errno));
+  if (pid < 0) {
+    const int e = errno;
+    ::close(log);
+    throw RuntimeFailure("cannot start '" + argv[0] + "': " + std::strerror(e));
+  }
   if (pid == 0) {
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
-    const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     const int null_in = ::open("/dev/null", O_RDONLY);
-    if (log >= 0) {
-      ::dup2(log, STDOUT_FILENO);
-      ::dup2(log, STDERR_FILENO);
-    }
+    ::dup2(log, STDOUT_FILENO);
+    ::dup2(log, STDERR_FILENO);
     if (null_in >= 0) ::dup2(null_in, STDIN_FILENO);
-    ::execv(args[0], args.data());
+    ::execv(program.c_str(), args.data());
     const char msg[] = "cannot execute the program\n";
     [[maybe_unused]] const auto w = ::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(127);
   }
+  ::close(log);
   ::setpgid(pid, pid);  // also here, so kill_group() works before the child ran
   pid_ = pid;
 }

@@ -1,13 +1,10 @@
 #pragma once
-// Runs a tool (netconvert, netgenerate) as a child process, without a shell,
-// its output captured in a log file.
+// Child processes without a shell, their output in a log file; the runner
+// with timeouts and retries built on them is common/child_runner.hpp.
 #include <string>
 #include <vector>
 
 namespace trajfuse::sim {
-
-// Returns the exit code. Throws RuntimeFailure when the program cannot be started.
-int run_process(const std::vector<std::string>& argv, const std::string& log_path);
 
 // The last line of `path` that starts with "Error", with the indented lines
 // that continue it joined by "; " (or the last non-empty line).
@@ -30,11 +27,14 @@ class ScopedOutputCapture {
 
 // A child in a process group of its own, stdout and stderr sent to a log file,
 // stdin from /dev/null, for callers that run several at once and poll them (the
-// sweep runner). It is killed when the parent dies (PR_SET_PDEATHSIG), so a
+// runner of common/child_runner.hpp). It is killed when the parent dies (PR_SET_PDEATHSIG), so a
 // killed sweep leaves no job running; kill_group() also reaches its children.
 class ChildProcess {
  public:
-  // Runs argv[0] (a path) without a shell. Throws RuntimeFailure when it cannot fork.
+  // Runs argv[0] (a path, or a bare name looked up in PATH) without a shell,
+  // its output appended to `log_path`. Throws RuntimeFailure when the program
+  // is missing (naming the Debian package of SUMO's tools), the log cannot be
+  // opened or fork fails.
   ChildProcess(const std::vector<std::string>& argv, const std::string& log_path);
   ~ChildProcess();  // SIGKILLs the group and reaps the child if it still runs
   ChildProcess(const ChildProcess&) = delete;

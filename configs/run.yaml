@@ -11,6 +11,7 @@ seeds:                          # disjoint: the paper's protocol
 duration: 90                    # s recorded per simulation, after the scenario's warm-up
 jobs: 2                         # simulations and closed-loop runs at once
 job_timeout: 1800               # s per simulation or closed-loop run
+step_timeout: 7200              # s per later step (training, evaluation, the closed-loop step as a whole)
 baseline:
   config: context_net.yaml
   epochs: 0                     # 0: the baseline config's own

@@ -6,6 +6,7 @@
 
 #include "eval/evaluation_json.hpp"
 #include "common/hash.hpp"
+#include "predictor/json_io.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/path_guard.hpp"
 #include "predictor/validation.hpp"
@@ -42,6 +43,13 @@ std::string for_each_line(const std::string& path, OnLine on_line) {
   int line = 0;
   std::unique_ptr<ZstdReader> zstd;
   std::string decoded;
+  // The longest line is the JSONL readers' (predictor/json_io.hpp): a file
+  // without newlines is refused once that much is held, not read whole.
+  auto too_long = [&](std::string_view text) {
+    if (text.size() > kMaxJsonlLineBytes) {
+      throw InputError(path + ":" + std::to_string(line + 1) + ": " + jsonl_line_too_long_message());
+    }
+  };
   auto emit = [&](std::string_view text) {
     ++line;
     if (text.find_first_not_of(" \t\r") == std::string_view::npos) return;
@@ -70,15 +78,18 @@ std::string for_each_line(const std::string& path, OnLine on_line) {
     std::size_t start = 0;
     for (std::size_t nl = chunk.find('\n'); nl != std::string_view::npos; nl = chunk.find('\n', start)) {
       if (carry.empty()) {
+        too_long(chunk.substr(start, nl - start));  // a decompressed block may hold a whole long line
         emit(chunk.substr(start, nl - start));
       } else {
         carry.append(chunk.substr(start, nl - start));
+        too_long(carry);
         emit(carry);
         carry.clear();
       }
       start = nl + 1;
     }
     carry.append(chunk.substr(start));
+    too_long(carry);
   }
   if (in.bad()) throw InputError(path + ": read failed");
   if (zstd && !zstd->at_frame_end()) {

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "eval/html_page.hpp"
 #include "eval/svg.hpp"
 #include "eval/warnings_report.hpp"
 #include "predictor/errors.hpp"
@@ -29,26 +30,6 @@ std::string provenance_line(const nlohmann::ordered_json& metrics) {
          p["git_commit"].get<std::string>() + ", " + p["build_type"].get<std::string>() +
          " build), config sha256 " + metrics["config_sha256"].get<std::string>().substr(0, 16) +
          "..., bootstrap seed " + std::to_string(metrics["seeds"]["bootstrap"].get<unsigned long long>());
-}
-
-std::string html_table(const TextTable& t) {
-  std::string s = "<table>\n<caption>" + xml_escape(t.title) + "</caption>\n<thead><tr>";
-  for (const auto& h : t.header) s += "<th>" + xml_escape(h) + "</th>";
-  s += "</tr></thead>\n<tbody>\n";
-  for (const auto& row : t.rows) {
-    s += "<tr>";
-    for (std::size_t c = 0; c < row.size(); ++c) s += (c == 0 ? "<th scope=\"row\">" : "<td>") + xml_escape(row[c]) + (c == 0 ? "</th>" : "</td>");
-    s += "</tr>\n";
-  }
-  s += "</tbody>\n</table>\n";
-  if (!t.note.empty()) s += "<p class=\"note\">" + xml_escape(t.note) + "</p>\n";
-  return s;
-}
-
-// The <svg> element of a figure file, without its XML declaration.
-std::string inline_svg(const std::string& file_text) {
-  const auto start = file_text.find("<svg");
-  return start == std::string::npos ? file_text : file_text.substr(start);
 }
 
 // "12 samples from sumo (3 scenes), 4 from nuscenes (1 scene)".
@@ -103,20 +84,7 @@ std::string report_markdown(const Evaluation& ev, const std::vector<Figure>& fig
 std::string report_html(const Evaluation& ev, const std::vector<Figure>& figures,
                         const nlohmann::ordered_json& metrics) {
   // Self-contained: inline CSS and SVG only; no scripts, fonts, images or links.
-  std::string s =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-      "<title>trajfuse evaluation</title>\n<style>\n"
-      "body{font-family:\"DejaVu Sans\",Arial,Helvetica,sans-serif;margin:2em auto;max-width:1100px;color:#222;padding:0 1em}\n"
-      "table{border-collapse:collapse;margin:1em 0 .3em}\n"
-      "caption{text-align:left;font-weight:bold;padding:.3em 0}\n"
-      "th,td{border:1px solid #ccc;padding:.25em .6em}\n"
-      "td{text-align:right;font-variant-numeric:tabular-nums}\n"
-      "thead th{background:#f2f2f2}\ntbody th{text-align:left;font-weight:normal}\n"
-      ".note{color:#555;font-size:.9em;margin:0 0 1.2em}\n"
-      "figure{margin:1.5em 0}\nfigcaption{color:#444;font-size:.9em;max-width:800px}\n"
-      "svg{max-width:100%;height:auto}\n.examples{display:flex;flex-wrap:wrap;gap:1em}\n"
-      ".examples figure{margin:0}\n"
-      "</style>\n</head>\n<body>\n<h1>trajfuse evaluation</h1>\n";
+  std::string s = "<h1>trajfuse evaluation</h1>\n";
   s += "<p>" + xml_escape(kind_sentence(ev)) + "</p>\n<ul>\n";
   s += "<li>" + xml_escape(provenance_line(metrics)) + "</li>\n";
   s += "<li>samples: " + std::to_string(ev.table.rows()) + "</li>\n";
@@ -160,8 +128,9 @@ std::string report_html(const Evaluation& ev, const std::vector<Figure>& figures
     }
     s += "</details>\n";
   }
-  s += "</body>\n</html>\n";
-  return s;
+  return html_page("trajfuse evaluation",
+                   std::string(kReportCss) + ".examples{display:flex;flex-wrap:wrap;gap:1em}\n.examples figure{margin:0}\n",
+                   s);
 }
 
 std::string write_report(const std::string& dir, const Evaluation& ev, const ReportInputs& in,

@@ -9,6 +9,7 @@
 
 #include "formats/neighbor_grid.hpp"
 #include "predictor/errors.hpp"
+#include "predictor/fnv1a.hpp"
 #include "predictor/math.hpp"
 
 namespace trajfuse {
@@ -22,14 +23,6 @@ std::uint64_t splitmix64(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
   return x ^ (x >> 31);
-}
-
-std::uint64_t fnv1a(const std::string& s, std::uint64_t h = 0xcbf29ce484222325ULL) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
 }
 
 // Uniform in the open interval (0, 1).
@@ -344,7 +337,7 @@ std::string sample_id(const std::string& scene, const std::string& agent, std::i
 
 std::vector<Point2> observed_positions(const Track& track, const PerceptionConfig& perception,
                                        std::uint64_t seed) {
-  const std::uint64_t key = splitmix64(seed) ^ fnv1a(track.scene + '\n' + track.agent);
+  const std::uint64_t key = splitmix64(seed) ^ fnv1a64(track.scene + '\n' + track.agent);
   std::vector<Point2> out;
   out.reserve(track.points.size());
   for (std::size_t i = 0; i < track.points.size(); ++i) {

@@ -9,13 +9,9 @@
 #include <vector>
 
 #include "predictor/dense_network.hpp"
+#include "predictor/fnv1a.hpp"  // the checksum: fnv1a64_hex
 
 namespace trajfuse {
-
-// FNV-1a, 64 bit, as 16 lower-case hex digits: a corruption check (not a
-// cryptographic one) that any language computes in a few lines.
-std::uint64_t fnv1a64(std::string_view bytes);
-std::string fnv1a64_hex(std::string_view bytes);
 
 // Strict access to a parsed document; every failure is an InputError of the
 // form "<name>: field '<path>' <what>".

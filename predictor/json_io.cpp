@@ -110,8 +110,43 @@ JsonlReader::JsonlReader(const std::string& path) : path_(path) {
 
 std::string JsonlReader::where() const { return path_ + ":" + std::to_string(line_); }
 
+std::string jsonl_line_too_long_message() {
+  return "longer than " + std::to_string(kMaxJsonlLineBytes >> 20) +
+         " MiB (kMaxJsonlLineBytes): not one JSON record a line";
+}
+
+bool read_bounded_line(std::istream& in, std::string& line) {
+  // std::getline would hold a 2 GB line without a newline whole; this reads
+  // it in pieces and stops at the limit.
+  line.clear();
+  char piece[1 << 16];
+  for (;;) {
+    in.getline(piece, sizeof piece);
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (in.bad()) return false;
+    if (in.eof()) {  // the last line, without a newline (or nothing at all)
+      line.append(piece, got);
+      if (line.size() > kMaxJsonlLineBytes) throw InputError(jsonl_line_too_long_message());
+      return !line.empty() || got > 0;
+    }
+    if (!in.fail()) {  // the newline was read (gcount counts it)
+      line.append(piece, got - 1);
+      if (line.size() > kMaxJsonlLineBytes) throw InputError(jsonl_line_too_long_message());
+      return true;
+    }
+    in.clear();  // the piece is full and the line goes on
+    line.append(piece, got);
+    if (line.size() > kMaxJsonlLineBytes) throw InputError(jsonl_line_too_long_message());
+  }
+}
+
 bool JsonlReader::next(nlohmann::json& value, std::string* error) {
-  while (std::getline(*in_, buffer_)) {
+  for (;;) {
+    try {
+      if (!read_bounded_line(*in_, buffer_)) break;
+    } catch (const InputError& e) {
+      throw InputError(path_ + ":" + std::to_string(line_ + 1) + ": " + e.what());
+    }
     ++line_;
     if (buffer_.find_first_not_of(" \t\r") == std::string::npos) continue;
     try {

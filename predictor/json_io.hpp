@@ -2,6 +2,7 @@
 // JSON at the edges: line-numbered JSONL reading, deterministic writing with
 // full double precision (17 significant digits), and files that appear only
 // when complete (written to a temporary name, renamed on commit).
+#include <cstddef>
 #include <cstdio>
 #include <fstream>
 #include <istream>
@@ -22,8 +23,23 @@ void append_double(std::string& out, double value);
 std::string dump_json(const nlohmann::json& value);
 std::string dump_json(const nlohmann::ordered_json& value);
 
+// The longest line a JSONL reader takes (samples, predictions, histories,
+// compact samples after decompression). A city sample with every neighbour
+// and its map points is about 100 kB; a line beyond this is a damaged or
+// wrong file (a binary, a JSON array on one line), refused with exit 2 once
+// this many bytes are read instead of being held whole in memory
+// (docs/validation.md, "Limits").
+inline constexpr std::size_t kMaxJsonlLineBytes = std::size_t{64} << 20;  // 64 MiB
+
+// One line of `in` without its '\n' into `line`; false at the end of input.
+// Throws InputError "longer than 64 MiB ..." (the caller adds file and line)
+// past kMaxJsonlLineBytes, having read no more than that.
+bool read_bounded_line(std::istream& in, std::string& line);
+// "longer than 64 MiB (kMaxJsonlLineBytes): not one JSON record a line"
+std::string jsonl_line_too_long_message();
+
 // Reads one JSON object per line from a file or "-" (stdin). Blank lines are
-// skipped. Errors name the file and line.
+// skipped. Errors name the file and line; a line is at most kMaxJsonlLineBytes.
 class JsonlReader {
  public:
   explicit JsonlReader(const std::string& path);

@@ -10,7 +10,7 @@
 #include "predictor/json_io.hpp"
 #include "scenario/family_layout.hpp"
 #include "common/hash.hpp"
-#include "common/process.hpp"
+#include "common/child_runner.hpp"
 #include "scenario/routes_writer.hpp"
 
 namespace trajfuse::sim {
@@ -40,11 +40,14 @@ void build_into(const Scenario& s, const FamilyLayout& layout, const fs::path& d
   const std::string d = dir.string();
   write_plain_network(layout.network, d);
   write_text_file_atomic(d + "/" + kRoutesFile, routes_xml(s, layout));
-  const std::string log = d + "/netconvert.log";
-  const int rc = run_process(netconvert_command(layout.network, d, d + "/" + kNetFile), log);
-  if (rc != 0 || !fs::is_regular_file(d + "/" + kNetFile)) {
-    throw RuntimeFailure("scenario '" + s.name + "': netconvert failed (exit " + std::to_string(rc) +
-                         "): " + last_error_line(log));
+  // netconvert has no config of ours: the runner's default timeout bounds it.
+  const ChildRun netconvert{.name = "scenario '" + s.name + "': netconvert",
+                            .argv = netconvert_command(layout.network, d, d + "/" + kNetFile),
+                            .log = d + "/netconvert.log"};
+  const ChildOutcome outcome = run_child(netconvert);
+  if (!outcome.ok()) throw RuntimeFailure(child_failure(netconvert, outcome));
+  if (!fs::is_regular_file(d + "/" + kNetFile)) {
+    throw RuntimeFailure(netconvert.name + " exited 0 without writing " + kNetFile + "; log " + netconvert.log);
   }
   write_text_file_atomic(d + "/" + kDoneFile, key_json(s).dump(2) + "\n");
 }

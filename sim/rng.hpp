@@ -8,6 +8,8 @@
 #include <random>
 #include <string_view>
 
+#include "predictor/fnv1a.hpp"
+
 
 namespace trajfuse::sim {
 
@@ -33,14 +35,6 @@ class Rng {
  private:
   std::mt19937_64 gen_;
 };
-
-inline std::uint64_t fnv1a64(std::string_view data, std::uint64_t h = 0xcbf29ce484222325ULL) {
-  for (unsigned char c : data) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 inline std::uint64_t mix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;

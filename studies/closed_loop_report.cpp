@@ -37,22 +37,6 @@ std::string fmt_ci(const std::optional<Interval>& iv) {
 
 }  // namespace
 
-std::string html_table(const TextTable& t) {
-  std::string s = "<table>\n<caption>" + xml_escape(t.title) + "</caption>\n<thead><tr>";
-  for (const auto& h : t.header) s += "<th>" + xml_escape(h) + "</th>";
-  s += "</tr></thead>\n<tbody>\n";
-  for (const auto& row : t.rows) {
-    s += "<tr>";
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      s += (c == 0 ? "<th scope=\"row\">" : "<td>") + xml_escape(row[c]) + (c == 0 ? "</th>" : "</td>");
-    }
-    s += "</tr>\n";
-  }
-  s += "</tbody>\n</table>\n";
-  if (!t.note.empty()) s += "<p class=\"note\">" + xml_escape(t.note) + "</p>\n";
-  return s;
-}
-
 namespace {
 
 const RunRecord* find_run(const std::vector<RunRecord>& runs, const std::string& scenario, const std::string& variant,
@@ -325,19 +309,7 @@ std::string closed_loop_markdown(const StudyAggregate& a, const std::vector<Figu
 std::string closed_loop_html(const StudyAggregate& a, const std::vector<Figure>& figures,
                              const std::string& provenance) {
   // Self-contained like report.html: inline CSS and SVG only.
-  std::string s =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-      "<title>trajfuse closed-loop study</title>\n<style>\n"
-      "body{font-family:\"DejaVu Sans\",Arial,Helvetica,sans-serif;margin:2em auto;max-width:1100px;color:#222;padding:0 1em}\n"
-      "table{border-collapse:collapse;margin:1em 0 .3em}\n"
-      "caption{text-align:left;font-weight:bold;padding:.3em 0}\n"
-      "th,td{border:1px solid #ccc;padding:.25em .6em}\n"
-      "td{text-align:right;font-variant-numeric:tabular-nums}\n"
-      "thead th{background:#f2f2f2}\ntbody th{text-align:left;font-weight:normal}\n"
-      ".note{color:#555;font-size:.9em;margin:0 0 1.2em}\n"
-      "figure{margin:1.5em 0}\nfigcaption{color:#444;font-size:.9em;max-width:800px}\n"
-      "svg{max-width:100%;height:auto}\n"
-      "</style>\n</head>\n<body>\n<h1>trajfuse closed-loop study</h1>\n<ul>\n";
+  std::string s = "<h1>trajfuse closed-loop study</h1>\n<ul>\n";
   s += "<li>" + xml_escape(provenance) + "</li>\n";
   std::string vs;
   for (const auto& v : a.variants) vs += " " + v;
@@ -354,12 +326,9 @@ std::string closed_loop_html(const StudyAggregate& a, const std::vector<Figure>&
   s += "<h2>Encounters</h2>\n";
   if (figures.empty()) s += "<p>No warning and no collision in any run: no encounter to show.</p>\n";
   for (const auto& f : figures) {
-    const auto start = f.svg.find("<svg");
-    s += "<figure>\n" + (start == std::string::npos ? f.svg : f.svg.substr(start)) + "<figcaption>" +
-         xml_escape(f.caption) + "</figcaption>\n</figure>\n";
+    s += "<figure>\n" + inline_svg(f.svg) + "<figcaption>" + xml_escape(f.caption) + "</figcaption>\n</figure>\n";
   }
-  s += "</body>\n</html>\n";
-  return s;
+  return html_page("trajfuse closed-loop study", kReportCss, s);
 }
 
 std::vector<std::string> write_closed_loop_report(const std::string& dir, const StudyAggregate& a,

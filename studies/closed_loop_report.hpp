@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/html_page.hpp"  // html_table, which the stress report also uses
 #include "eval/report.hpp"
 #include "studies/closed_loop_study_runs.hpp"
 #include "studies/closed_loop_study_stats.hpp"
@@ -44,10 +45,6 @@ std::optional<Encounter> pick_encounter(const StudyAggregate& a, const std::vect
 // The figure of an encounter from its run's tracks.csv: footprints every
 // 0.5 s from `before` seconds ahead of it to `after` seconds past it.
 Figure encounter_figure(const Encounter& e, double before, double after);
-
-// A table as HTML (caption, header, first column as row headers, note); shared
-// with the stress report.
-std::string html_table(const TextTable& t);
 
 std::string closed_loop_markdown(const StudyAggregate& a, const std::vector<Figure>& figures,
                                  const std::string& provenance);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <mutex>
@@ -18,8 +17,10 @@
 #include "predictor/online_chain.hpp"
 #include "predictor/version.hpp"
 #include "studies/closed_loop_report.hpp"
+#include "studies/seed_range.hpp"
 #include "studies/closed_loop_study_stats.hpp"
-#include "common/process.hpp"
+#include "common/child_runner.hpp"
+#include "common/shell_quote.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_overrides.hpp"
 
@@ -32,11 +33,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr const char* kInputsFile = "inputs.json";
-
-bool parse_u64(std::string_view s, std::uint64_t& v) {
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return !s.empty() && ec == std::errc() && end == s.data() + s.size();
-}
 
 std::string absolute(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
 
@@ -109,35 +105,8 @@ void check_same_inputs(const std::string& dir, const Json& now) {
 }  // namespace
 
 std::vector<std::uint64_t> parse_seed_range(const std::string& text) {
-  std::uint64_t a = 0, b = 0;
-  const auto dots = text.find("..");
-  const bool ok = dots == std::string::npos
-                      ? parse_u64(text, a) && (b = a, true)
-                      : parse_u64(std::string_view(text).substr(0, dots), a) &&
-                            parse_u64(std::string_view(text).substr(dots + 2), b);
-  if (!ok) throw InputError("--seeds: '" + text + "' is not a seed N or a range A..B");
-  if (a > b) throw InputError("--seeds: '" + text + "': the range is empty (A > B)");
-  if (b > 2147483647ULL) throw InputError("--seeds: '" + text + "': seeds go up to 2147483647");
-  std::vector<std::uint64_t> seeds;
-  for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
-  return seeds;
-}
-
-std::string shell_command(const std::vector<std::string>& argv) {
-  std::string out;
-  for (const auto& a : argv) {
-    if (!out.empty()) out += ' ';
-    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                         "0123456789_-./=,:+@%") == std::string::npos;
-    if (plain) {
-      out += a;
-      continue;
-    }
-    out += '\'';
-    for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    out += '\'';
-  }
-  return out;
+  const std::vector<std::int64_t> seeds = parse_seed_range(text, kMaxSeedsInRange, "--seeds:");
+  return std::vector<std::uint64_t>(seeds.begin(), seeds.end());
 }
 
 StudyPlan plan_study(const StudyRequest& r) {
@@ -147,6 +116,7 @@ StudyPlan plan_study(const StudyRequest& r) {
   if (r.out_dir.empty()) throw InputError("--out: an output folder is required");
   if (r.duration && !(*r.duration > 0.0)) throw InputError("--duration: must be > 0 s");
   if (r.jobs < 1) throw InputError("--jobs: must be at least 1, got " + std::to_string(r.jobs));
+  if (!(r.run_timeout > 0)) throw InputError("--run-timeout: must be > 0 s");
   p.seeds = parse_seed_range(r.seeds);
 
   for (const auto& f : r.scenario_files) {
@@ -260,39 +230,45 @@ namespace {
 std::vector<std::string> run_pending(const StudyRequest& request, const StudyPlan& plan,
                                      const std::vector<std::size_t>& todo, std::vector<double>& seconds) {
   // N workers take the next run; each run is a child process writing its own folder.
+  InterruptGuard signals;  // one for all workers: each run_child sees the same interrupt
   std::vector<std::string> failure(plan.runs.size());
   std::atomic<std::size_t> next{0};
   std::mutex mu;
   std::size_t done = 0;
   auto worker = [&] {
-    for (std::size_t k = next++; k < todo.size(); k = next++) {
+    // An interrupt ends the running children (run_child) and starts no new one.
+    for (std::size_t k = next++; k < todo.size() && !interrupted(); k = next++) {
       const PlannedRun& run = plan.runs[todo[k]];
-      const auto start = Clock::now();
+      const ChildRun child{.name = "run " + run_label(run.key),
+                           .argv = run.argv,
+                           .log = run.log,
+                           .limits = ChildLimits(request.run_timeout)};
       std::string why;
+      ChildOutcome outcome;
       try {
         std::error_code e;
         fs::remove_all(run.dir, e);  // half-written: redo from scratch
         fs::create_directories(fs::path(run.dir).parent_path(), e);
-        const int rc = run_process(run.argv, run.log);
-        if (rc != 0) {
-          why = "exit " + std::to_string(rc) + ": " + last_error_line(run.log);
+        outcome = run_child(child);
+        if (!outcome.ok()) {
+          why = child_failure(child, outcome);
         } else if (!run_is_complete(run.dir, run.key)) {
-          why = "exit 0 but no complete manifest.json";
+          why = child.name + " failed (exit 0 but no complete manifest.json); log " + run.log + "; rerun: " +
+                shell_command(run.argv);
         }
       } catch (const std::exception& e) {
-        why = e.what();
+        // An interrupt's line is complete; a child that could not start is named here.
+        why = interrupted() ? std::string(e.what())
+                            : child.name + " failed (" + e.what() + "); log " + run.log + "; rerun: " +
+                                  shell_command(run.argv);
       }
-      const double secs = std::chrono::duration<double>(Clock::now() - start).count();
       std::lock_guard<std::mutex> lock(mu);
-      seconds[todo[k]] = secs;
+      seconds[todo[k]] = outcome.seconds;
       ++done;
-      if (!why.empty()) {
-        failure[todo[k]] = "run " + run_label(run.key) + " failed (" + why + "); log " + run.log +
-                           "; rerun: " + shell_command(run.argv);
-      }
+      failure[todo[k]] = why;
       if (request.progress) {
         char buf[64];
-        std::snprintf(buf, sizeof buf, " (%.1f s)", secs);
+        std::snprintf(buf, sizeof buf, " (%.1f s)", outcome.seconds);
         request.progress("[" + std::to_string(done) + "/" + std::to_string(todo.size()) + "] " + run_label(run.key) +
                          (why.empty() ? " finished" : " FAILED") + buf);
       }
@@ -302,6 +278,10 @@ std::vector<std::string> run_pending(const StudyRequest& request, const StudyPla
   std::vector<std::thread> pool;
   for (std::size_t w = 0; w < n_workers; ++w) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  if (interrupted()) {
+    throw RuntimeFailure("interrupted (SIGINT/SIGTERM): the running runs were killed, " + std::to_string(done) +
+                         " ended in this call; the finished ones are kept: rerun the same command to resume");
+  }
   return failure;
 }
 

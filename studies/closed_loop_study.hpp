@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "closedloop/closed_loop_config.hpp"
+#include "common/child_runner.hpp"
 #include "scenario/sim_config.hpp"
 #include "studies/closed_loop_study_runs.hpp"
 
@@ -34,13 +35,15 @@ struct StudyRequest {
   std::optional<double> duration;      // s recorded, overriding every scenario's (passed on)
   std::vector<std::string> sets;       // --set key.path=value on every scenario (passed on)
   std::string executable;              // the trajfuse started per run (apps/self_executable.hpp)
+  double run_timeout = kDefaultChildTimeout;  // s per run (--run-timeout); then its process group is killed
   int bootstrap_resamples = 0;         // from EvalConfig when 0 (set by plan_study)
   std::uint64_t bootstrap_seed = 0;
   double bootstrap_confidence = 0.0;
   std::function<void(const std::string&)> progress;  // one line per finished run; may be empty
 };
 
-// "7" or "1..20" (inclusive, A <= B). InputError naming --seeds and the token otherwise.
+// "7" or "1..20" (inclusive, A <= B, at most kMaxSeedsInRange seeds:
+// studies/seed_range.hpp). InputError naming --seeds and the token otherwise.
 std::vector<std::uint64_t> parse_seed_range(const std::string& text);
 
 // One run of the grid and the command line that (re)runs it.
@@ -75,9 +78,6 @@ StudyPlan plan_study(const StudyRequest& request);
 
 // One scenario, one seed, one variant: the CLI runs it in this process into --out.
 bool is_single_run(const StudyPlan& plan);
-
-// A command line as a shell would take it back (single quotes where needed).
-std::string shell_command(const std::vector<std::string>& argv);
 
 struct StudyOutcome {
   int planned = 0, reused = 0, ran = 0, failed = 0;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "eval/html_page.hpp"
 #include "eval/report.hpp"
 #include "eval/svg.hpp"
 #include "predictor/json_io.hpp"
@@ -234,13 +235,14 @@ std::vector<std::string> write_stress_report(const std::string& dir, const Stres
                    fmt(c.duration, 0) + " s per run\n- checkpoints: " +
                    provenance.value("baseline_checkpoint", std::string()) + ", " +
                    provenance.value("fusion_checkpoint", std::string()) + "\n\n";
-  std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>trajfuse stress study</title>\n"
-      "<style>\nbody{font-family:\"DejaVu Sans\",Arial,Helvetica,sans-serif;margin:2em auto;max-width:1100px;color:#222;"
+  // Its style is the report style without figure captions (html_page.hpp).
+  const char* css =
+      "body{font-family:\"DejaVu Sans\",Arial,Helvetica,sans-serif;margin:2em auto;max-width:1100px;color:#222;"
       "padding:0 1em}\ntable{border-collapse:collapse;margin:1em 0 .3em}\ncaption{text-align:left;font-weight:bold;"
       "padding:.3em 0}\nth,td{border:1px solid #ccc;padding:.25em .6em}\ntd{text-align:right;font-variant-numeric:"
       "tabular-nums}\nthead th{background:#f2f2f2}\ntbody th{text-align:left;font-weight:normal}\n.note{color:#555;"
-      "font-size:.9em;margin:0 0 1.2em}\nsvg{max-width:100%;height:auto}\n</style>\n</head>\n<body>\n"
+      "font-size:.9em;margin:0 0 1.2em}\nsvg{max-width:100%;height:auto}\n";
+  std::string html =
       "<h1>trajfuse stress study</h1>\n<ul>\n<li>" + xml_escape(prov) + "</li>\n<li>" +
       std::to_string(r.families.size()) + " families, " + std::to_string(r.seeds.size()) +
       " seeds per level, variants:" + xml_escape(vs) + "</li>\n</ul>\n";
@@ -253,16 +255,14 @@ std::vector<std::string> write_stress_report(const std::string& dir, const Stres
           f.family.label + "), levels easy to hard.\n\n![" + f.family.name + "](" + file + ")\n\n";
     html += "<h2>" + xml_escape(f.family.name) + "</h2>\n<p>" + xml_escape(f.family.description) + " Difficulty: <code>" +
             xml_escape(f.family.parameter) + "</code></p>\n";
-    const auto start = svg.find("<svg");
-    html += "<figure>\n" + (start == std::string::npos ? svg : svg.substr(start)) + "</figure>\n";
+    html += "<figure>\n" + inline_svg(svg) + "</figure>\n";
     for (const auto& t : family_tables(f, r.variants)) {
       md += render_markdown_table(t);
       html += html_table(t);
     }
   }
-  html += "</body>\n</html>\n";
   write_text_file_atomic((root / "stress.md").string(), md);
-  write_text_file_atomic((root / "stress.html").string(), html);
+  write_text_file_atomic((root / "stress.html").string(), html_page("trajfuse stress study", css, html));
   return written;
 }
 

@@ -40,6 +40,7 @@ StudyConfig from_node(const YAML::Node& node, const std::string& name, const std
   root.read("duration", c.duration);
   root.read("jobs", c.jobs);
   root.read("job_timeout", c.job_timeout);
+  root.read("step_timeout", c.step_timeout);
 
   YamlMap baseline = root.child("baseline");
   baseline.read("config", c.baseline_config);
@@ -107,6 +108,7 @@ void StudyConfig::validate(const std::string& where) const {
   if (!(duration > 0)) bad("duration", "must be positive");
   if (jobs < 1) bad("jobs", "must be at least 1");
   if (!(job_timeout > 0)) bad("job_timeout", "must be positive");
+  if (!(step_timeout > 0)) bad("step_timeout", "must be positive");
   if (baseline_epochs < 0) bad("baseline.epochs", "must be >= 0 (0 = the baseline config's)");
   if (fusion_epochs < 0) bad("fusion.epochs", "must be >= 0 (0 = the fusion config's)");
   if (closed_loop.enabled) {
@@ -168,6 +170,8 @@ std::string study_config_json(const StudyConfig& c) {
   j["duration"] = c.duration;
   j["jobs"] = c.jobs;
   j["job_timeout"] = c.job_timeout;
+  // Only when changed: a study on the default keeps its identity (plan.json) from before the key existed.
+  if (c.step_timeout != kDefaultStepTimeout) j["step_timeout"] = c.step_timeout;
   j["baseline"] = {{"config", c.baseline_config}, {"epochs", c.baseline_epochs}};
   j["fusion"] = {{"config", c.fusion_config}, {"epochs", c.fusion_epochs}};
   j["evaluation"] = {{"config", c.eval_config}};

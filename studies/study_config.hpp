@@ -16,6 +16,9 @@ class Node;
 namespace trajfuse::sim {
 
 inline constexpr const char* kStudyConfigFormat = "trajfuse.run-config/1";
+// A step of the full run.yaml study takes minutes (train-fusion the longest);
+// two hours is far beyond any and still ends a hung one.
+inline constexpr double kDefaultStepTimeout = 7200.0;  // s
 
 struct StudySeeds {
   std::vector<std::int64_t> train = {1};
@@ -48,6 +51,9 @@ struct StudyConfig {
   double duration = 90.0;  // s recorded per simulation (after the scenario's warm-up)
   int jobs = 2;            // simulations and closed-loop runs at once
   double job_timeout = 1800.0;  // s per simulation or closed-loop run
+  // s per step after the simulations (training, prediction, evaluation, the
+  // closed-loop study as a whole); then its process group is killed, exit 3.
+  double step_timeout = kDefaultStepTimeout;
   std::string baseline_config = "context_net.yaml";
   int baseline_epochs = 0;  // 0: the baseline config's own
   std::string fusion_config = "fusion.yaml";

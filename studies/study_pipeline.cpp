@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "predictor/checkpoint_io.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
-#include "common/process.hpp"
+#include "common/child_runner.hpp"
+#include "common/shell_quote.hpp"
 #include "studies/study_report.hpp"
 #include "studies/sweep_grid.hpp"
 #include "studies/sweep_runner.hpp"
@@ -31,9 +31,9 @@ std::string number_text(double v) {
 }
 
 std::string command_line(const std::string& exe, const std::vector<std::string>& args) {
-  std::string s = shell_quote(exe);
-  for (const auto& a : args) s += " " + shell_quote(a);
-  return s;
+  std::vector<std::string> argv = {exe};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return shell_command(argv);
 }
 
 // The simulations as a sweep: every family x every seed of the three splits.
@@ -93,26 +93,27 @@ bool complete(const std::vector<std::string>& outputs) {
 }  // namespace
 
 double run_step(const StudyStep& step, const std::string& exe, const std::string& logs) {
-  const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> argv = {exe};
   argv.insert(argv.end(), step.args.begin(), step.args.end());
-  const std::string log = join(logs, step.name + ".log");
-  ChildProcess child(argv, log);
-  while (!child.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  const int code = child.exit_code();
-  if (code != 0) {
-    const std::string why = "step '" + step.name + "' failed (exit " + std::to_string(code) + "): " +
-                            last_error_line(log) + "; log " + log + "; rerun: " + command_line(exe, step.args);
+  const ChildRun child{.name = "step '" + step.name + "'",
+                       .argv = argv,
+                       .log = join(logs, step.name + ".log"),
+                       .limits = ChildLimits(step.timeout)};
+  const ChildOutcome outcome = run_child(child);
+  if (!outcome.ok()) {
     // A child's bad input is the run's bad input (exit 2); anything else is a runtime failure.
-    if (code == static_cast<int>(ExitCode::kBadInput)) throw InputError(why);
-    throw RuntimeFailure(why);
+    if (!outcome.timed_out && outcome.exit_code == static_cast<int>(ExitCode::kBadInput)) {
+      throw InputError(child_failure(child, outcome));
+    }
+    throw RuntimeFailure(child_failure(child, outcome));
   }
   for (const auto& o : step.outputs) {
     if (!fs::exists(o)) {
-      throw RuntimeFailure("step '" + step.name + "' exited 0 but did not write " + o + "; log " + log);
+      throw RuntimeFailure(child.name + " exited 0 but did not write " + o + "; log " + child.log + "; rerun: " +
+                           shell_command(argv));
     }
   }
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return outcome.seconds;
 }
 
 namespace {
@@ -198,9 +199,11 @@ std::vector<StudyStep> study_steps(const StudyConfig& c, const std::string& out_
                      {"closed-loop", "--scenario", scenarios, "--seeds",
                       std::to_string(c.closed_loop.seed_from) + ".." + std::to_string(c.closed_loop.seed_to),
                       "--predictor", predictors, "--baseline-checkpoint", baseline, "--fusion-checkpoint", fusion,
-                      "--config", c.resolve(c.closed_loop.config), "--jobs", std::to_string(c.jobs), "--out", cl},
+                      "--config", c.resolve(c.closed_loop.config), "--jobs", std::to_string(c.jobs),
+                      "--run-timeout", number_text(c.job_timeout), "--out", cl},
                      {join(cl, "manifest.json")}});
   }
+  for (auto& step : steps) step.timeout = c.step_timeout;
   return steps;
 }
 

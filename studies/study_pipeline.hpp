@@ -42,11 +42,13 @@ struct StudyStep {
   std::string name;
   std::vector<std::string> args;
   std::vector<std::string> outputs;
+  double timeout = kDefaultStepTimeout;  // s (the run config's step_timeout)
 };
 
-// Runs one step as a child process and waits; its output goes to
-// <logs>/<name>.log. Exit 2 of the child is InputError, any other failure (or
-// a missing output) RuntimeFailure, each naming the step, log and rerun command.
+// Runs one step as a child process (common/child_runner.hpp) and waits; its
+// output goes to <logs>/<name>.log. Exit 2 of the child is InputError, any
+// other failure, a timeout (the step's process group killed) or a missing
+// output RuntimeFailure, each one line naming the step, log and rerun command.
 // Returns the wall seconds. Shared with `trajfuse stress` (its training).
 double run_step(const StudyStep& step, const std::string& exe, const std::string& logs);
 

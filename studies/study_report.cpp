@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "formats/regime.hpp"
+#include "eval/html_page.hpp"
 #include "eval/svg.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
@@ -130,12 +131,13 @@ std::string render_markdown(const std::vector<Block>& blocks) {
 }
 
 std::string render_html(const std::vector<Block>& blocks) {
-  std::string s =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>trajfuse run</title>\n"
-      "<style>\nbody{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}\n"
+  // Its own style: blocks of Markdown as text, figures as linked images.
+  const char* css =
+      "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}\n"
       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:.25em .6em;"
       "text-align:right}td:first-child,th:first-child{text-align:left}\npre{background:#f6f6f6;padding:.6em;"
-      "overflow-x:auto}\nfigure{display:inline-block;margin:.5em}img{max-width:520px}\n</style>\n</head>\n<body>\n";
+      "overflow-x:auto}\nfigure{display:inline-block;margin:.5em}img{max-width:520px}\n";
+  std::string s;
   for (const auto& b : blocks) {
     switch (b.kind) {
       case Block::Kind::kHeading: {
@@ -164,7 +166,7 @@ std::string render_html(const std::vector<Block>& blocks) {
       }
     }
   }
-  return s + "</body>\n</html>\n";
+  return html_page("trajfuse run", css, s);
 }
 
 // Samples of one split per regime, from the simulations' manifests.

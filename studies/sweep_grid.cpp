@@ -11,6 +11,7 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "scenario/scenario.hpp"
+#include "studies/seed_range.hpp"
 
 namespace trajfuse::sim {
 
@@ -153,19 +154,10 @@ std::vector<std::int64_t> read_seed_list(YamlMap& root, const std::string& key) 
   const YAML::Node n = root.raw(key);
   const std::string where = root.file();
   if (n.IsScalar()) {
-    const std::string text = n.as<std::string>();
-    const std::size_t dots = text.find("..");
-    if (dots == std::string::npos) {
-      seeds.push_back(parse_seed(n, where));
-    } else {
-      const std::int64_t a = parse_seed(YAML::Node(text.substr(0, dots)), where + line_of(n));
-      const std::int64_t b = parse_seed(YAML::Node(text.substr(dots + 2)), where + line_of(n));
-      if (b < a) root.fail(key, "range '" + text + "' ends before it starts");
-      if (b - a + 1 > kMaxSweepJobs) {
-        root.fail(key, "range '" + text + "' holds " + std::to_string(b - a + 1) + " seeds; a sweep may have at most " +
-                           std::to_string(kMaxSweepJobs) + " jobs (docs/sweeps.md, \"Limits\")");
-      }
-      for (std::int64_t s = a; s <= b; ++s) seeds.push_back(s);
+    try {
+      seeds = parse_seed_range(n.as<std::string>(), kMaxSweepJobs, "");  // the one range parser
+    } catch (const InputError& e) {
+      root.fail(key, e.what());
     }
   } else if (n.IsSequence()) {
     for (const auto& e : n) seeds.push_back(parse_seed(e, where));
@@ -401,16 +393,6 @@ std::vector<std::string> job_arguments(const SweepConfig& c, const SweepJob& j, 
 
 std::string job_dir(const std::string& sweep_out, const SweepJob& job) {
   return (fs::path(sweep_out) / "jobs" / job.id).string();
-}
-
-std::string shell_quote(const std::string& w) {
-  const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("_-./=:,+@%").find(ch) != std::string_view::npos;
-  });
-  if (plain) return w;
-  std::string out = "'";
-  for (char ch : w) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
 }
 
 }  // namespace trajfuse::sim

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/shell_quote.hpp"  // rerun commands and scripts quote with it (sweep_slurm, apps)
 #include "predictor/config_reader.hpp"
 
 namespace trajfuse::sim {
@@ -101,8 +102,5 @@ std::vector<std::string> job_arguments(const SweepConfig& config, const SweepJob
 
 // The folder of a job under a sweep's output: <out>/jobs/<id>.
 std::string job_dir(const std::string& sweep_out, const SweepJob& job);
-
-// Quotes a word for a POSIX shell when it needs it (rerun commands, scripts).
-std::string shell_quote(const std::string& word);
 
 }  // namespace trajfuse::sim

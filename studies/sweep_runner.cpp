@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
@@ -17,7 +16,8 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
-#include "common/process.hpp"
+#include "common/child_runner.hpp"
+#include "common/shell_quote.hpp"
 #include "studies/sweep_summary.hpp"
 
 namespace trajfuse::sim {
@@ -27,30 +27,6 @@ using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_stop_signal(int) { g_stop = 1; }
-
-// Restores the previous SIGINT/SIGTERM handlers when the run ends.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 // One sweep per folder at a time; the lock goes with the process, however it ends.
 class FolderLock {
@@ -87,12 +63,6 @@ std::string duration_text(double s) {
     std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
   }
   return buf;
-}
-
-std::string command_line(const std::vector<std::string>& argv) {
-  std::string s;
-  for (const auto& a : argv) s += (s.empty() ? "" : " ") + shell_quote(a);
-  return s;
 }
 
 // Checks that `out` holds this sweep and shard (or nothing yet) and claims it.
@@ -152,10 +122,7 @@ struct JobState {
 
 struct Running {
   JobState* state = nullptr;
-  std::unique_ptr<ChildProcess> child;
-  Clock::time_point start;
-  bool timed_out = false;
-  Clock::time_point term_sent;
+  std::unique_ptr<TimedChild> child;  // the deadline and group kill are the runner's (common/child_runner.hpp)
 };
 
 class Progress {
@@ -206,16 +173,16 @@ class Progress {
 // Settles a finished attempt; returns true when the job should be tried again.
 bool settle(Running& r, int retries) {
   JobState& s = *r.state;
-  s.seconds += std::chrono::duration<double>(Clock::now() - r.start).count();
+  s.seconds += r.child->seconds();
   const int code = r.child->exit_code();
   const std::string log = (fs::path(s.dir) / "job.log").string();
-  if (!r.timed_out && code == 0 && job_complete(s.dir)) {
+  if (!r.child->timed_out() && code == 0 && job_complete(s.dir)) {
     s.status = "ok";
     s.exit_code = 0;
     s.message.clear();
     return false;
   }
-  if (r.timed_out) {
+  if (r.child->timed_out()) {
     s.status = "timeout";
     s.exit_code = 124;  // as GNU timeout
     s.message = "timed out (attempt " + std::to_string(s.attempts) + ")";
@@ -282,19 +249,17 @@ SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
     }
   }
 
-  StopSignals signals;
+  InterruptGuard signals;
   Progress progress(opt.progress_bar, jobs.size(), result.resumed);
   std::vector<Running> running;
-  const auto timeout = std::chrono::duration<double>(c.job.timeout);
-  const auto grace = std::chrono::duration<double>(opt.kill_grace);
+  const ChildLimits limits(c.job.timeout, opt.kill_grace);
   while (!queue.empty() || !running.empty()) {
-    if (g_stop) {
-      for (auto& r : running) r.child->kill_group(SIGTERM);
-      const auto until = Clock::now() + grace;
-      for (auto& r : running) {
-        while (!r.child->poll() && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (interrupted()) {
+      for (auto& r : running) r.child->terminate();
+      for (auto& r : running) {  // each poll() SIGKILLs its group once the grace has passed
+        while (!r.child->poll()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
-      running.clear();  // the destructors SIGKILL whatever is left
+      running.clear();
       progress.close();
       throw RuntimeFailure("interrupted: " + std::to_string(result.ran) + " jobs finished in this run; "
                            "rerun the same command to resume");
@@ -307,26 +272,17 @@ SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
       {
         std::FILE* log = std::fopen((fs::path(s->dir) / "job.log").c_str(), "a");
         if (log) {
-          std::fprintf(log, "== attempt %d: %s\n", s->attempts, command_line(s->argv).c_str());
+          std::fprintf(log, "== attempt %d: %s\n", s->attempts, shell_command(s->argv).c_str());
           std::fclose(log);
         }
       }
       Running r;
       r.state = s;
-      r.child = std::make_unique<ChildProcess>(s->argv, (fs::path(s->dir) / "job.log").string());
-      r.start = Clock::now();
+      r.child = std::make_unique<TimedChild>(s->argv, (fs::path(s->dir) / "job.log").string(), limits);
       running.push_back(std::move(r));
     }
     for (std::size_t i = 0; i < running.size();) {
       Running& r = running[i];
-      const auto now = Clock::now();
-      if (!r.timed_out && now - r.start > timeout) {
-        r.timed_out = true;
-        r.term_sent = now;
-        r.child->kill_group(SIGTERM);
-      } else if (r.timed_out && now - r.term_sent > grace) {
-        r.child->kill_group(SIGKILL);
-      }
       if (!r.child->poll()) {
         ++i;
         continue;
@@ -354,13 +310,13 @@ SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
                                     : failed_job_row(*s.job, s.status, s.exit_code, c.summary.size());
     Json rec = row_to_json(row, c.summary);
     rec["dir"] = fs::relative(s.dir, opt.out_dir).string();
-    rec["rerun"] = command_line(s.argv);
+    rec["rerun"] = shell_command(s.argv);
     rec["message"] = s.message;
     records.push_back(std::move(rec));
     rows.push_back(std::move(row));
     if (s.status != "ok") {
       all_ok = false;
-      result.failures.push_back(s.job->id + ": " + s.message + "\n  rerun: " + command_line(s.argv) +
+      result.failures.push_back(s.job->id + ": " + s.message + "\n  rerun: " + shell_command(s.argv) +
                                 "\n  log: " + (fs::path(s.dir) / "job.log").string());
     }
   }

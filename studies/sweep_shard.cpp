@@ -25,15 +25,6 @@ Shard parse_shard(const std::string& text) {
   return s;
 }
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 int shard_of(const std::string& job_id, int count) {
   return static_cast<int>(fnv1a64(job_id) % static_cast<std::uint64_t>(count));
 }

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "predictor/fnv1a.hpp"  // shard_of hashes the id with it
 #include "studies/sweep_grid.hpp"
 
 namespace trajfuse::sim {
@@ -21,9 +22,6 @@ struct Shard {
 
 // Parses "I/N" with 0 <= I < N. Throws InputError naming the text.
 Shard parse_shard(const std::string& text);
-
-// 64-bit FNV-1a of the bytes (offset basis 14695981039346656037, prime 1099511628211).
-std::uint64_t fnv1a64(std::string_view bytes);
 
 int shard_of(const std::string& job_id, int count);
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "common/shell_quote.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 

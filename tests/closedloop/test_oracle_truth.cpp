@@ -113,7 +113,7 @@ TEST(OracleFixedPoint, AFailingIterationIsARuntimeFailureNamingIt) {
     iterate_oracle(r);
     FAIL() << "expected RuntimeFailure";
   } catch (const RuntimeFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("oracle iteration 0 failed (exit 2)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("oracle iteration 0 failed (exit 2: Error: no such scenario); log "), std::string::npos) << e.what();
   }
 }
 
