@@ -18,21 +18,21 @@ training:
 # checkpoints: {baseline: context_net.json, fusion: fusion.json}   # instead of training
 families:
   lead_brake:
-    scenario: ../scenarios/conflict_highway_brake.yaml
-    description: "A car cuts in 3 m ahead of the ego and brakes (the foresight control's conflict)."
+    scenario: ../scenarios/stress_lead_brake.yaml
+    description: "In sparse traffic a car cuts in 12 m ahead of the ego at its speed and brakes for 5 s."
     parameter: stressors.ego_events.0.brake_decel
     label: "lead braking deceleration (m/s^2)"
     range: [0, 9]
-    levels: [2, 3.5, 5, 6.5, 8, 9]
-    quick_levels: [2, 5, 9]
+    levels: [2, 3, 4.5, 6, 7.5, 9]
+    quick_levels: [2, 4.5, 9]
   cut_in_gap:
-    scenario: ../scenarios/conflict_highway_cut_in.yaml
-    description: "A car cuts in ahead of the ego and brakes to 8 m/s slower; the gap it cuts in at shrinks."
+    scenario: ../scenarios/stress_cut_in_gap.yaml
+    description: "In sparse traffic a car cuts in ahead of the ego and brakes to 8 m/s slower; the gap it cuts in at shrinks."
     parameter: stressors.ego_events.0.gap
     label: "cut-in gap (m)"
     range: [0, 40]
     levels: [20, 14, 10, 7, 4, 2]
-    quick_levels: [20, 7, 2]
+    quick_levels: [20, 10, 4]
   merge_squeeze:
     scenario: ../scenarios/conflict_merge_cut_in.yaml
     description: "On the merge, a car squeezes in 2 m ahead and brakes; it cuts in ever slower than the ego."
@@ -59,8 +59,8 @@ families:
     quick_levels: [3, 6, 9]
 quick:                       # --quick: a first look in under 2 minutes
   seeds: [1, 2]
-  variants: [cv, fused, oracle]
-  families: [lead_brake, lead_two_stage_brake]
+  variants: [cv, ekf_mean, fused, oracle]
+  families: [lead_brake, cut_in_gap]
   training: {seeds: [1001], heldout_seeds: [1003], duration: 20, baseline_epochs: 3, fusion_epochs: 3}
 bootstrap: {resamples: 1000, seed: 20, confidence: 0.95}
 job:

@@ -212,6 +212,15 @@ struct EgoEvent {
   // regime shows in its history before the hard braking (docs/stress.md).
   double pre_brake_decel = 0.0;
   double pre_brake_duration = 0.0;
+  // Free road for the approach (false = no check, as before): the intruder
+  // is added only once nothing stands in its way: no vehicle beside its
+  // insertion point, none ahead in the approach lane that it would catch
+  // before its cut-in, and room in the ego's lane (30 m beyond `gap`); until
+  // then the event waits. Without it a slower car in the approach lane holds
+  // the intruder back until its approach times out, so whether the conflict
+  // happens at all is decided by the seed's traffic, not by the difficulty
+  // (docs/stress.md "Why the curves were flat").
+  bool free_approach = false;
   // red_light_runner: once the ego is `trigger_distance` m from the end of
   // its lane and has green, a vehicle is added on `route` (first edge: the
   // crossing approach), placed to reach the end of that edge when the ego

@@ -128,6 +128,7 @@ Json stressors_json(const Stressors& st) {
       if (e.pre_brake_decel != 0.0) events.back()["pre_brake_decel"] = e.pre_brake_decel;
       if (e.pre_brake_duration != 0.0) events.back()["pre_brake_duration"] = e.pre_brake_duration;
       if (e.arrival_offset != 0.0) events.back()["arrival_offset"] = e.arrival_offset;
+      if (e.free_approach) events.back()["free_approach"] = true;
     }
     j["ego_events"] = events;
   }

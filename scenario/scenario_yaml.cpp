@@ -185,6 +185,7 @@ void read_stressors(YamlMap m, Stressors& st) {
       e.read("brake_duration", ev.brake_duration);
       e.read("pre_brake_decel", ev.pre_brake_decel);
       e.read("pre_brake_duration", ev.pre_brake_duration);
+      e.read("free_approach", ev.free_approach);
       e.read("route", ev.route);
       e.read("trigger_distance", ev.trigger_distance);
       e.read("runner_speed", ev.runner_speed);

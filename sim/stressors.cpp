@@ -219,8 +219,45 @@ constexpr int kLaneChangeModeDefault = 0b011001010101;
 constexpr int kLaneChangeModeNone = 0;
 // Give up on an intruder that never reached its cut-in gap.
 constexpr std::int64_t kApproachTimeoutMs = 30000;
+// m beyond the cut-in gap the ego's lane must be free for a free_approach cut-in.
+constexpr double kCutInRoom = 30.0;
 // A red-light runner holds its speed this long, well past the junction.
 constexpr std::int64_t kRunnerHoldMs = 15000;
+
+// No vehicle but `except` with any part between `from` and `to` m along `lane`.
+bool lane_clear(const std::string& lane, double from, double to, const std::string& except) {
+  for (const auto& id : libsumo::Lane::getLastStepVehicleIDs(lane)) {
+    if (id == except) continue;
+    const double front = Vehicle::getLanePosition(id);
+    if (front >= from && front - Vehicle::getLength(id) <= to) return false;
+  }
+  return true;
+}
+
+// Whether an intruder added `ev.behind` m behind the ego (front at `p_ego`,
+// speed `v_ego`) on `lane` can reach its cut-in gap: nothing beside its
+// insertion point, and nothing ahead it would catch up with before the cut-in
+// (the approach takes about (behind + gap + two lengths) / speed_delta plus the
+// lane change; kCutInRoom to spare).
+bool approach_free(const std::string& lane, const EgoEvent& ev, double p_ego, double v_ego) {
+  constexpr double kLength = 5.0;       // m, a car with its gap
+  constexpr double kInsertRoom = 40.0;  // m free behind the insertion point
+  const double v_i = v_ego + ev.speed_delta;
+  const double t_approach =
+      (ev.behind + ev.gap + 2 * kLength) / std::max(ev.speed_delta, 0.5) + ev.lane_change_duration + 2.0;
+  const double insert = p_ego - ev.behind;  // the intruder's front
+  for (const auto& id : libsumo::Lane::getLastStepVehicleIDs(lane)) {
+    const double front = Vehicle::getLanePosition(id);
+    const double rear = front - Vehicle::getLength(id);
+    // SUMO delays an insertion that leaves a follower too little room, and
+    // the intruder then enters later, behind whatever passed: keep 40 m.
+    if (front < insert - kInsertRoom) continue;
+    if (rear - insert < 1.5 * v_i) return false;  // SUMO inserts only with a safe headway to the leader
+    const double closing = v_i - Vehicle::getSpeed(id);
+    if (closing > 0 && rear - insert < closing * t_approach + ev.gap + kCutInRoom) return false;
+  }
+  return true;
+}
 
 std::string number(double v) {
   char buf[48];
@@ -321,11 +358,21 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
         const int index = Vehicle::getLaneIndex(ego_);
         const int first = ev.side == "left" ? index + 1 : index - 1;
         const int second = ev.side == "left" ? index - 1 : index + 1;
-        const int from = first >= 0 && first < lanes ? first : (second >= 0 && second < lanes ? second : -1);
-        if (from < 0) {  // a one-lane road: nowhere to come from
+        const auto exists = [&](int l) { return l >= 0 && l < lanes; };
+        if (!exists(first) && !exists(second)) {  // a one-lane road: nowhere to come from
           ++skipped_;
           e.phase = Phase::done;
           return;
+        }
+        int from = exists(first) ? first : second;
+        if (ev.free_approach) {  // wait until nothing stands in the intruder's way (EgoEvent::free_approach)
+          const double p_ego = Vehicle::getLanePosition(ego_);
+          if (!lane_clear(lane, p_ego + 0.1, p_ego + ev.gap + kCutInRoom, ego_)) return;
+          const auto free = [&](int l) {
+            return exists(l) && approach_free(edge + "_" + std::to_string(l), ev, p_ego, Vehicle::getSpeed(ego_));
+          };
+          from = free(first) ? first : (free(second) ? second : -1);
+          if (from < 0) return;
         }
         const auto route = Vehicle::getRoute(ego_);
         const int at = Vehicle::getRouteIndex(ego_);

@@ -1,0 +1,148 @@
+// The scripted conflicts of the stress families (docs/stress.md), with real
+// libsumo runs, each a `trajfuse closed-loop` subprocess (one simulation per
+// process). What is checked is read from the run folder's tracks.csv and
+// metrics.json: that the event happens as scripted, and that the family's
+// difficulty key moves the outcome. The seeds and levels named were measured
+// (docs/stress.md "Why the curves were flat", "Measured").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/sim_test_support.hpp"
+
+namespace trajfuse::sim {
+namespace {
+
+using test::TempDir;
+
+struct TrackRow {
+  double t = 0, x = 0, y = 0, speed = 0, accel = 0;
+  std::string lane;
+};
+
+// Every recorded row of one agent in tracks.csv, in time order (header-driven).
+std::vector<TrackRow> agent_rows(const std::string& tracks_csv, const std::string& agent) {
+  std::stringstream in(test::read_file(tracks_csv));
+  std::string line;
+  std::getline(in, line);
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) f.push_back(c);
+    return f;
+  };
+  const auto header = split(line);
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  std::vector<TrackRow> rows;
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    if (f.size() != header.size() || f[col.at("agent")] != agent) continue;
+    rows.push_back({std::stod(f[col.at("t")]), std::stod(f[col.at("x")]), std::stod(f[col.at("y")]),
+                    std::stod(f[col.at("speed")]), std::stod(f[col.at("accel")]), f[col.at("lane")]});
+  }
+  return rows;
+}
+
+// Ticks at which `other` is in the ego's lane ahead of it.
+int ticks_ahead_in_ego_lane(const std::string& tracks_csv) {
+  std::map<double, TrackRow> ego;
+  for (const auto& r : agent_rows(tracks_csv, "ego")) ego[r.t] = r;
+  int n = 0;
+  for (const auto& r : agent_rows(tracks_csv, "ego_conflict_0")) {
+    const auto e = ego.find(r.t);
+    if (e != ego.end() && e->second.lane == r.lane && r.x > e->second.x) ++n;
+  }
+  return n;
+}
+
+struct CliRun {
+  int exit_code = -1;
+  std::string err;
+  nlohmann::json metrics;
+};
+
+CliRun closed_loop(const TempDir& dir, const std::string& scenario, int seed, const std::string& variant,
+                const std::string& sets) {
+  const auto r = test::run_cli("closed-loop --scenario " + test::scenario_file(scenario) + " --seeds " +
+                               std::to_string(seed) + " --predictor " + variant + " --duration 25 --out " +
+                               dir.path().string() + " --cache-dir " + test::test_cache_dir() + " --quiet " + sets);
+  CliRun run{r.exit_code, r.err, nlohmann::json::object()};
+  if (r.exit_code == 0) run.metrics = read_json_file(dir.file("metrics.json"));
+  return run;
+}
+
+// free_approach in dense traffic (900 veh/h, the foresight controls'
+// demand): on seed 10 a car in the approach lane holds the intruder back, so
+// it never reaches its cut-in gap and the seed cannot collide at any
+// difficulty; waiting for a free approach the cut-in happens (measured,
+// docs/stress.md "Why the curves were flat").
+TEST(StressEvents, AFreeApproachLetsTheCutInHappenWhereTrafficHeldItBack) {
+  TempDir held, freed;
+  const std::string dense = "--set traffic.demand=900 --set stressors.ego_events.0.free_approach=";
+  const CliRun a = closed_loop(held, "stress_lead_brake", 10, "cv", dense + "false");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(a.metrics.at("ego_events").at("cut_in").get<int>(), 1);  // started ...
+  EXPECT_EQ(ticks_ahead_in_ego_lane(held.file("tracks.csv")), 0);     // ... but never in the ego's lane
+  EXPECT_EQ(a.metrics.at("collisions").get<int>(), 0);
+  const CliRun b = closed_loop(freed, "stress_lead_brake", 10, "cv", dense + "true");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(b.metrics.at("ego_events").at("cut_in").get<int>(), 1);
+  EXPECT_GE(ticks_ahead_in_ego_lane(freed.file("tracks.csv")), 4);
+  EXPECT_GE(b.metrics.at("collisions").get<int>(), 1);  // cv at 9 m/s^2, as on every seed that gets the cut-in
+}
+
+// lead_brake: the braking deceleration decides. The leader's recorded speed
+// falls at the scripted rate (2 Hz tracks: 0.5 s x 5 m/s^2 = 2.5 m/s per row
+// while it brakes); cv collides at 4 m/s^2 and not at 2; ekf_mean, which
+// extrapolates the deceleration, survives 4 m/s^2 (measured on seeds 1-12:
+// cv 0 of 12 at 2, 12 of 12 at 3 and 4; ekf_mean 0 of 12 at 4, 2 at 6, 12 at 7.5).
+TEST(StressEvents, LeadBrakeDecelerationMovesTheOutcome) {
+  TempDir d5;
+  const CliRun five = closed_loop(d5, "stress_lead_brake", 1, "oracle", "--set stressors.ego_events.0.brake_decel=5 --oracle-iterations 4");
+  ASSERT_EQ(five.exit_code, 0) << five.err;
+  EXPECT_EQ(five.metrics.at("collisions").get<int>(), 0);
+  int braking_rows = 0;
+  const auto rows = agent_rows(d5.file("tracks.csv"), "ego_conflict_0");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (std::abs(rows[i - 1].speed - rows[i].speed - 2.5) < 0.05) ++braking_rows;
+  }
+  EXPECT_GE(braking_rows, 8) << "5 s of braking at 5 m/s^2 are 9 or 10 rows 0.5 s apart";
+
+  TempDir easy, cv4, ekf4;
+  const CliRun e = closed_loop(easy, "stress_lead_brake", 1, "cv", "--set stressors.ego_events.0.brake_decel=2");
+  const CliRun c = closed_loop(cv4, "stress_lead_brake", 1, "cv", "--set stressors.ego_events.0.brake_decel=4");
+  const CliRun k = closed_loop(ekf4, "stress_lead_brake", 1, "ekf_mean", "--set stressors.ego_events.0.brake_decel=4");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  EXPECT_EQ(e.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(c.metrics.at("collisions").get<int>(), 1);
+  EXPECT_EQ(k.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(ticks_ahead_in_ego_lane(easy.file("tracks.csv")), 4);  // the easy level had its cut-in too
+}
+
+// cut_in_gap: the gap the intruder cuts in at decides. On seed 2 cv survives
+// 20 m and not 14, ekf_mean 7 m and not 4 (measured on seeds 1-12: cv 0 of 12
+// at 20, 12 of 12 at 14; ekf_mean 2 of 12 at 10, 3 at 7 (seeds 1, 5, 9), 12 at 4).
+TEST(StressEvents, CutInGapMovesTheOutcome) {
+  TempDir c20, c14, k7, k4;
+  const CliRun a = closed_loop(c20, "stress_cut_in_gap", 2, "cv", "--set stressors.ego_events.0.gap=20");
+  const CliRun b = closed_loop(c14, "stress_cut_in_gap", 2, "cv", "--set stressors.ego_events.0.gap=14");
+  const CliRun c = closed_loop(k7, "stress_cut_in_gap", 2, "ekf_mean", "--set stressors.ego_events.0.gap=7");
+  const CliRun d = closed_loop(k4, "stress_cut_in_gap", 2, "ekf_mean", "--set stressors.ego_events.0.gap=4");
+  for (const CliRun* r : {&a, &b, &c, &d}) ASSERT_EQ(r->exit_code, 0) << r->err;
+  EXPECT_EQ(a.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(ticks_ahead_in_ego_lane(c20.file("tracks.csv")), 1);
+  EXPECT_GE(b.metrics.at("collisions").get<int>(), 1);
+  EXPECT_EQ(c.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(d.metrics.at("collisions").get<int>(), 1);
+}
+
+}  // namespace
+}  // namespace trajfuse::sim
