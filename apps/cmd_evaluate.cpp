@@ -34,6 +34,7 @@ struct EvaluateOptions {
   std::string out;
   std::string config;
   std::string predictor_config;
+  bool all_modes = false;
 };
 
 std::pair<std::string, std::string> split_named(const std::string& arg) {
@@ -66,7 +67,7 @@ class Stopwatch {
 // `--model M`: the fusion model runs in process on (samples, baseline), giving
 // the records `trajfuse fuse` would have written.
 FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline, const std::string& model_path,
-                         PredictorConfig& predictor) {
+                         bool all_modes, PredictorConfig& predictor) {
   FusionPipeline pipeline(load_checkpoint(model_path));
   predictor = pipeline.model().predictor;
   std::unordered_map<std::string, const Prediction*> by_id;
@@ -77,17 +78,28 @@ FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline
   out.file.sha256 = sha256_file(model_path);
   out.records.reserve(samples.records.size());
   FusionResult result;
+  std::vector<FusionResult> modes;
   for (std::size_t i = 0; i < samples.records.size(); ++i) {
     const EvalSample& s = samples.records[i];
     auto it = by_id.find(s.id);
     if (it == by_id.end()) throw InputError(baseline.file.path + ": no baseline prediction for sample '" + s.id + "'");
-    const Trajectory& c0 = it->second->most_probable();
+    const Prediction& p = *it->second;
+    const Trajectory& c0 = p.most_probable();
+    FusedRecord r;
     try {
-      pipeline.fuse(s.history, c0, result);
+      if (all_modes) {
+        // K-mode fusion as `fuse --all-modes`: every mode fused, the baseline's probabilities.
+        modes.resize(p.modes.size());
+        pipeline.fuse_modes(s.history, p.modes, modes);
+        result = modes[p.most_probable_index()];
+        for (const auto& m : modes) r.modes.push_back(m.fused);
+        r.probs = p.probs;
+      } else {
+        pipeline.fuse(s.history, c0, result);
+      }
     } catch (const InputError& e) {
       throw InputError(samples.file.where(i) + ": " + e.what());
     }
-    FusedRecord r;
     r.id = s.id;
     std::copy(result.weights.begin(), result.weights.end(), r.weights.begin());
     r.fused = result.fused;
@@ -100,6 +112,9 @@ FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline
 int run_evaluate(const EvaluateOptions& opt) {
   const EvalConfig config = opt.config.empty() ? EvalConfig{} : load_eval_config(opt.config);
   if (!opt.fused.empty() && !opt.model.empty()) throw InputError("give --fused or --model, not both");
+  if (opt.all_modes && opt.model.empty()) {
+    throw InputError("--all-modes needs --model (a --fused file from `fuse --all-modes` carries its modes)");
+  }
   const bool fusion = !opt.fused.empty() || !opt.model.empty();
   if (fusion && opt.baseline.empty()) throw InputError("--fused and --model need --baseline (the predictions fused)");
   if (fusion && !opt.predictions.empty()) {
@@ -133,7 +148,7 @@ int run_evaluate(const EvaluateOptions& opt) {
       fused = read_fused_set(opt.fused);
     } else {
       if (!opt.predictor_config.empty()) throw InputError("--model carries its own predictor config; drop --predictor-config");
-      fused = fuse_in_process(samples, baseline, opt.model, predictor);
+      fused = fuse_in_process(samples, baseline, opt.model, opt.all_modes, predictor);
     }
     resolved["predictor"] = predictor_config_to_json(predictor);
     timing["read_s"] = clock.lap();
@@ -180,6 +195,7 @@ void add_evaluate_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--config", opt->config, "evaluation config YAML (default: built-in, = configs/eval.yaml)");
   sub->add_option("--predictor-config", opt->predictor_config,
                   "predictor config YAML for the EKF candidates (default: built-in, = configs/predictor.yaml)");
+  sub->add_flag("--all-modes", opt->all_modes, "with --model: fuse every baseline mode (K-mode fusion, as fuse --all-modes)");
   commands.add(sub, [opt] { return run_evaluate(*opt); });
 }
 

@@ -1,5 +1,6 @@
 // trajfuse fuse: fusion checkpoint + samples + baseline predictions -> fused
 // predictions JSONL (docs/architecture.md, "Fused output"), world frame.
+// --all-modes: K-mode fusion, every baseline mode fused (docs/fusion.md).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -23,12 +24,70 @@ struct FuseOptions {
   std::string baseline;
   std::string out;
   bool quiet = false;
+  bool all_modes = false;
 };
 
 double ade(const Trajectory& a, const std::vector<Point2>& truth) {
   double sum = 0.0;
   for (Eigen::Index t = 0; t < a.rows(); ++t) sum += (a.row(t).transpose() - truth[t]).norm();
   return sum / static_cast<double>(a.rows());
+}
+
+// Fuses every sample's C_0 (results[i]); with --all-modes also every mode
+// (modes[first[i] + k] is mode k of sample i) and results[i] is then the
+// fused most probable mode taken from that same pass.
+struct FuseOutput {
+  std::vector<FusionResult> results;
+  std::vector<FusionResult> modes;
+  std::vector<std::size_t> first;
+};
+
+FuseOutput fuse_samples(FusionPipeline& pipeline, const std::vector<Sample>& samples,
+                        const std::vector<const Prediction*>& predictions, bool all_modes,
+                        const std::string& samples_name) {
+  std::vector<HistoryView> histories;
+  std::vector<AgentContext> contexts;  // neighbours: the extended variant's leader block
+  std::vector<const Trajectory*> baselines;
+  histories.reserve(samples.size());
+  contexts.reserve(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    histories.emplace_back(samples[i].history);
+    contexts.push_back(agent_context(samples[i]));
+    baselines.push_back(&predictions[i]->most_probable());
+  }
+  FuseOutput out;
+  out.results.resize(samples.size());
+  try {
+    if (!all_modes) {
+      pipeline.fuse_batch(histories, baselines, out.results, contexts);
+      return out;
+    }
+    std::vector<std::size_t> agent_of;
+    std::vector<const Trajectory*> columns;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      out.first.push_back(columns.size());
+      for (const auto& m : predictions[i]->modes) {
+        agent_of.push_back(i);
+        columns.push_back(&m);
+      }
+    }
+    out.modes.resize(columns.size());
+    pipeline.fuse_modes_batch(histories, agent_of, columns, out.modes, contexts);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      out.results[i] = out.modes[out.first[i] + predictions[i]->most_probable_index()];
+    }
+  } catch (const InputError&) {
+    // Name the record: rerun one by one to find the first bad sample.
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      try {
+        for (const auto& m : predictions[i]->modes) pipeline.fuse(histories[i], m, &contexts[i]);
+      } catch (const InputError& inner) {
+        throw InputError(samples_name + ": sample '" + samples[i].id + "': " + inner.what());
+      }
+    }
+    throw;
+  }
+  return out;
 }
 
 int run_fuse(const FuseOptions& opt) {
@@ -45,46 +104,35 @@ int run_fuse(const FuseOptions& opt) {
   // The baseline file may cover more samples than these (the one file
   // train-fusion took for both sets); every sample needs exactly one.
   const std::vector<Prediction> predictions = read_predictions(opt.baseline, shape);
-  const std::vector<const Trajectory*> baselines =
-      match_baselines(samples, opt.samples, predictions, opt.baseline);
-
-  std::vector<HistoryView> histories;
-  std::vector<AgentContext> contexts;  // neighbours: the extended variant's leader block
-  histories.reserve(samples.size());
-  contexts.reserve(samples.size());
-  for (const auto& s : samples) {
-    histories.emplace_back(s.history);
-    contexts.push_back(agent_context(s));
-  }
-  std::vector<FusionResult> results(samples.size());
-  try {
-    pipeline.fuse_batch(histories, baselines, results, contexts);
-  } catch (const InputError&) {
-    // Name the record: rerun one by one to find the first bad sample.
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      try {
-        pipeline.fuse(histories[i], *baselines[i], &contexts[i]);
-      } catch (const InputError& inner) {
-        throw InputError(opt.samples + ": sample '" + samples[i].id + "': " + inner.what());
-      }
-    }
-    throw;
-  }
+  const std::vector<const Prediction*> matched = match_predictions(samples, opt.samples, predictions, opt.baseline);
+  const FuseOutput fused = fuse_samples(pipeline, samples, matched, opt.all_modes, opt.samples);
 
   AtomicFileWriter writer(opt.out);
   const int horizon = pipeline.feature_builder().layout().horizon;
   double base_sum = 0.0, fused_sum = 0.0;
   int with_truth = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
+    const FusionResult& r = fused.results[i];
+    const Trajectory& c0 = matched[i]->most_probable();
     nlohmann::ordered_json j;
     j["id"] = samples[i].id;
-    j["weights"] = results[i].weights;
-    j["fused"] = trajectory_to_json(results[i].fused);
-    j["baseline"] = trajectory_to_json(*baselines[i]);
+    j["weights"] = r.weights;
+    j["fused"] = trajectory_to_json(r.fused);
+    j["baseline"] = trajectory_to_json(c0);
+    if (opt.all_modes) {
+      // Mode k fused with the EKF candidates; its probability is the
+      // baseline's (docs/fusion.md "K-mode fusion").
+      nlohmann::ordered_json modes = nlohmann::ordered_json::array();
+      for (std::size_t k = 0; k < matched[i]->modes.size(); ++k) {
+        modes.push_back(trajectory_to_json(fused.modes[fused.first[i] + k].fused));
+      }
+      j["modes"] = std::move(modes);
+      j["probs"] = matched[i]->probs;
+    }
     writer.stream() << dump_json(j) << '\n';
     if (static_cast<int>(samples[i].future.size()) == horizon) {
-      base_sum += ade(*baselines[i], samples[i].future);
-      fused_sum += ade(results[i].fused, samples[i].future);
+      base_sum += ade(c0, samples[i].future);
+      fused_sum += ade(r.fused, samples[i].future);
       ++with_truth;
     }
   }
@@ -110,6 +158,8 @@ void add_fuse_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--baseline", opt->baseline, "baseline predictions JSONL, one per sample")->required();
   sub->add_option("--out", opt->out, "fused predictions JSONL, - for stdout")->required();
   sub->add_flag("--quiet", opt->quiet, "no summary line");
+  sub->add_flag("--all-modes", opt->all_modes,
+                "fuse every baseline mode too: adds \"modes\" and \"probs\" (the baseline's) to each record");
   commands.add(sub, [opt] { return run_fuse(*opt); });
 }
 

@@ -111,6 +111,10 @@ void start_table(ScoreTable& t, const SampleSet& samples, const EvalConfig& conf
 
 std::string k_suffix(int k) { return "_" + std::to_string(k); }
 
+// fuse --all-modes copies the baseline's probabilities through 17-digit JSON:
+// they come back bit for bit, so anything above rounding is another file.
+constexpr double kFusedProbTolerance = 1e-12;
+
 // Columns of one K-mode predictor: <name>_ade/_fde of the most probable mode,
 // then per k: <name>_minade_k, _minfde_k, _miss_k.
 struct PredictorColumns {
@@ -118,16 +122,34 @@ struct PredictorColumns {
   std::vector<std::size_t> minade, minfde, miss;
 };
 
-PredictorColumns add_predictor_columns(ScoreTable& t, const std::string& name,
-                                       const std::vector<int>& top_k) {
-  PredictorColumns c;
-  c.ade = t.add_column(name + "_ade");
-  c.fde = t.add_column(name + "_fde");
+// minADE_k / minFDE_k / miss_k of one sample's modes (displacements in file
+// order, `order` by probability) into the columns of every k: the one piece
+// of code for the baseline's, any predictions file's and the fused modes' metrics.
+void score_top_k(ScoreTable& t, const PredictorColumns& c, std::size_t i, std::span<const Displacement> modes,
+                 std::span<const int> order, const std::vector<int>& top_k, double miss_threshold) {
+  for (std::size_t j = 0; j < top_k.size(); ++j) {
+    const TopKScore s = top_k_score(modes, order, top_k[j], miss_threshold);
+    t.values[c.minade[j]][i] = s.min_ade;
+    t.values[c.minfde[j]][i] = s.min_fde;
+    t.values[c.miss[j]][i] = s.miss ? 1.0 : 0.0;
+  }
+}
+
+// The per-k columns <name>_minade_k, _minfde_k, _miss_k.
+void add_top_k_columns(ScoreTable& t, const std::string& name, const std::vector<int>& top_k, PredictorColumns& c) {
   for (int k : top_k) {
     c.minade.push_back(t.add_column(name + "_minade" + k_suffix(k)));
     c.minfde.push_back(t.add_column(name + "_minfde" + k_suffix(k)));
     c.miss.push_back(t.add_column(name + "_miss" + k_suffix(k)));
   }
+}
+
+PredictorColumns add_predictor_columns(ScoreTable& t, const std::string& name,
+                                       const std::vector<int>& top_k) {
+  PredictorColumns c;
+  c.ade = t.add_column(name + "_ade");
+  c.fde = t.add_column(name + "_fde");
+  add_top_k_columns(t, name, top_k, c);
   return c;
 }
 
@@ -143,12 +165,7 @@ Displacement score_prediction(ScoreTable& t, const PredictorColumns& c, std::siz
   const Displacement& top = scratch[static_cast<std::size_t>(order[0])];
   t.values[c.ade][i] = top.ade;
   t.values[c.fde][i] = top.fde;
-  for (std::size_t j = 0; j < top_k.size(); ++j) {
-    const TopKScore s = top_k_score(scratch, order, top_k[j], miss_threshold);
-    t.values[c.minade[j]][i] = s.min_ade;
-    t.values[c.minfde[j]][i] = s.min_fde;
-    t.values[c.miss[j]][i] = s.miss ? 1.0 : 0.0;
-  }
+  score_top_k(t, c, i, scratch, order, top_k, miss_threshold);
   return top;
 }
 
@@ -157,6 +174,77 @@ void check_prediction_length(const Prediction& p, std::size_t horizon, const std
     throw InputError(where + ": field 'modes' has " + std::to_string(p.modes.front().rows()) +
                      " points a mode, the sample's future has " + std::to_string(horizon));
   }
+}
+
+// A fused file is K-mode (fuse --all-modes) when its records carry modes:
+// all of them or none.
+bool has_fused_modes(const FusedSet& fused) {
+  std::size_t with = 0;
+  for (const auto& r : fused.records) with += r.modes.empty() ? 0 : 1;
+  if (with == 0) return false;
+  if (with != fused.records.size()) {
+    for (std::size_t i = 0; i < fused.records.size(); ++i) {
+      if (fused.records[i].modes.empty()) {
+        throw InputError(fused.file.where(i) + ": no field 'modes', but other records of the file have them");
+      }
+    }
+  }
+  return true;
+}
+
+// The fused modes belong to this baseline prediction: one a mode, the
+// baseline's probabilities, and the most probable one is the record's `fused`.
+void check_fused_modes(const FusedRecord& f, const Prediction& p, int top, double tolerance,
+                       const std::string& fused_where, const std::string& base_where) {
+  if (f.modes.size() != p.modes.size()) {
+    throw InputError(fused_where + ": field 'modes' has " + std::to_string(f.modes.size()) + " modes, " +
+                     base_where + " has " + std::to_string(p.modes.size()));
+  }
+  for (std::size_t k = 0; k < p.probs.size(); ++k) {
+    if (std::abs(f.probs[k] - p.probs[k]) > kFusedProbTolerance) {
+      throw InputError(fused_where + ": field 'probs' differs from the baseline's probabilities in " + base_where);
+    }
+  }
+  if ((f.modes[static_cast<std::size_t>(top)] - f.fused).cwiseAbs().maxCoeff() > tolerance) {
+    throw InputError(fused_where + ": field 'fused' is not the fused most probable mode of field 'modes'");
+  }
+}
+
+// A fused record fits its baseline prediction: the horizon, C_0 equal to the
+// prediction's most probable mode `c0` (files from the same run), weights
+// non-negative and summing to 1.
+void check_fused_record(const FusedRecord& f, const Trajectory& c0, std::size_t horizon, const EvalConfig& config,
+                        const std::string& fused_where, const std::string& base_where) {
+  if (static_cast<std::size_t>(f.fused.rows()) != horizon) {
+    throw InputError(fused_where + ": field 'fused' has " + std::to_string(f.fused.rows()) +
+                     " points, the horizon is " + std::to_string(horizon));
+  }
+  if ((f.baseline - c0).cwiseAbs().maxCoeff() > config.baseline_tolerance) {
+    throw InputError(fused_where + ": field 'baseline' differs from the most probable mode of " + base_where +
+                     " by more than " + std::to_string(config.baseline_tolerance) +
+                     " m (are the files from the same run?)");
+  }
+  double wsum = 0.0;
+  for (double w : f.weights) {
+    if (w < 0.0) throw InputError(fused_where + ": field 'weights' has a negative weight");
+    wsum += w;
+  }
+  if (std::abs(wsum - 1.0) > config.weight_sum_tolerance) {
+    throw InputError(fused_where + ": field 'weights' sums to " + std::to_string(wsum) + ", not 1");
+  }
+}
+
+// Table 1's fused vs baseline, then with K-mode fusion the fused modes'
+// minADE_k / minFDE_k against the baseline's, one pair per k.
+std::vector<ComparedColumns> fusion_comparisons(const std::vector<int>& top_k, bool fused_modes) {
+  std::vector<ComparedColumns> compared = {named_columns("fused", "baseline")};
+  if (!fused_modes) return compared;
+  for (int k : top_k) {
+    const std::string ks = k_suffix(k);
+    compared.push_back({"fused_top" + std::to_string(k), "baseline_top" + std::to_string(k), "fused_minade" + ks,
+                        "baseline_minade" + ks, "fused_minfde" + ks, "baseline_minfde" + ks});
+  }
+  return compared;
 }
 
 }  // namespace
@@ -209,17 +297,18 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
   // Multimodal metrics of the baseline's K modes; the fused output is one mode,
   // so its minADE_k is its ADE and its miss flag is the same for every k.
   PredictorColumns base_cols;
-  for (int k : config.top_k) {
-    base_cols.minade.push_back(t.add_column("baseline_minade" + k_suffix(k)));
-    base_cols.minfde.push_back(t.add_column("baseline_minfde" + k_suffix(k)));
-    base_cols.miss.push_back(t.add_column("baseline_miss" + k_suffix(k)));
-  }
+  add_top_k_columns(t, "baseline", config.top_k, base_cols);
   const std::size_t f_miss = t.add_column("fused_miss");
+  // K-mode fusion (fuse --all-modes): the fused modes' own multimodal metrics.
+  ev.fused_modes = has_fused_modes(fused);
+  PredictorColumns fused_cols;
+  if (ev.fused_modes) add_top_k_columns(t, "fused", config.top_k, fused_cols);
+  std::size_t max_fused_modes = 1;
 
   const CandidateGenerator generator(predictor);
   const auto horizon = static_cast<std::size_t>(predictor.horizon);
   CandidateSet set;
-  std::vector<Displacement> modes;
+  std::vector<Displacement> modes, fused_modes;
   std::size_t max_modes = 0;
   for (std::size_t i = 0; i < t.rows(); ++i) {
     const EvalSample& s = samples.records[i];
@@ -235,35 +324,20 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
       }
     });
     check_prediction_length(p, horizon, base_where);
-    if (static_cast<std::size_t>(f.fused.rows()) != horizon) {
-      throw InputError(fused_where + ": field 'fused' has " + std::to_string(f.fused.rows()) +
-                       " points, the horizon is " + std::to_string(horizon));
-    }
     max_modes = std::max(max_modes, p.modes.size());
 
     // Baseline: C_0 and the K-mode metrics.
     modes.clear();
     for (const auto& m : p.modes) modes.push_back(displacement(m, s.future));
     const std::vector<int> order = modes_by_probability(p.probs);
-    const Trajectory& c0 = p.modes[static_cast<std::size_t>(order[0])];
-    if ((f.baseline - c0).cwiseAbs().maxCoeff() > config.baseline_tolerance) {
-      throw InputError(fused_where + ": field 'baseline' differs from the most probable mode of " +
-                       base_where + " by more than " + std::to_string(config.baseline_tolerance) +
-                       " m (are the files from the same run?)");
-    }
-    double wsum = 0.0;
-    for (double w : f.weights) {
-      if (w < 0.0) throw InputError(fused_where + ": field 'weights' has a negative weight");
-      wsum += w;
-    }
-    if (std::abs(wsum - 1.0) > config.weight_sum_tolerance) {
-      throw InputError(fused_where + ": field 'weights' sums to " + std::to_string(wsum) + ", not 1");
-    }
-    for (std::size_t j = 0; j < config.top_k.size(); ++j) {
-      const TopKScore sc = top_k_score(modes, order, config.top_k[j], config.miss_threshold);
-      t.values[base_cols.minade[j]][i] = sc.min_ade;
-      t.values[base_cols.minfde[j]][i] = sc.min_fde;
-      t.values[base_cols.miss[j]][i] = sc.miss ? 1.0 : 0.0;
+    check_fused_record(f, p.modes[static_cast<std::size_t>(order[0])], horizon, config, fused_where, base_where);
+    score_top_k(t, base_cols, i, modes, order, config.top_k, config.miss_threshold);
+    if (ev.fused_modes) {
+      check_fused_modes(f, p, order[0], config.baseline_tolerance, fused_where, base_where);
+      fused_modes.clear();
+      for (const auto& m : f.modes) fused_modes.push_back(displacement(m, s.future));
+      score_top_k(t, fused_cols, i, fused_modes, order, config.top_k, config.miss_threshold);
+      max_fused_modes = std::max(max_fused_modes, f.modes.size());
     }
 
     // EKF candidates C_1..C_5 and pi from the history alone (method.md 4-5).
@@ -303,8 +377,8 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
     t.values[ekf_beats][i] = d[best_ekf].ade < d[0].ade ? 1.0 : 0.0;
     t.values[fused_beats][i] = df.ade < d[0].ade ? 1.0 : 0.0;
   }
-  ev.max_modes = {max_modes, 1};
-  ev.groups = summarize(t, {{"fused", "baseline"}}, config);
+  ev.max_modes = {max_modes, max_fused_modes};
+  ev.groups = summarize_columns(t, fusion_comparisons(config.top_k, ev.fused_modes), config);
   ev.warnings = fusion_warnings(samples, baseline, base_of, fused, fused_of, predictor, config.warnings);
   return ev;
 }
@@ -343,9 +417,20 @@ Evaluation evaluate_predictions(const SampleSet& samples, const std::vector<Pred
   return ev;
 }
 
+ComparedColumns named_columns(const std::string& candidate, const std::string& reference) {
+  return {candidate, reference, candidate + "_ade", reference + "_ade", candidate + "_fde", reference + "_fde"};
+}
+
 std::vector<GroupSummary> summarize(const ScoreTable& table,
                                     const std::vector<std::pair<std::string, std::string>>& pairs,
                                     const EvalConfig& config) {
+  std::vector<ComparedColumns> compared;
+  for (const auto& [cand, ref] : pairs) compared.push_back(named_columns(cand, ref));
+  return summarize_columns(table, compared, config);
+}
+
+std::vector<GroupSummary> summarize_columns(const ScoreTable& table, const std::vector<ComparedColumns>& pairs,
+                                            const EvalConfig& config) {
   std::vector<GroupSummary> groups(1 + kNumRegimes);
   groups[0].name = "all";
   for (int r = 0; r < kNumRegimes; ++r) groups[1 + r].name = std::string(kRegimeNames[r]);
@@ -356,9 +441,9 @@ std::vector<GroupSummary> summarize(const ScoreTable& table,
     members[1 + static_cast<std::size_t>(table.regimes[i])].push_back(i);
   }
   std::vector<std::array<std::size_t, 4>> cols;  // ref ade, cand ade, ref fde, cand fde
-  for (const auto& [cand, ref] : pairs) {
-    cols.push_back({table.index(ref + "_ade"), table.index(cand + "_ade"), table.index(ref + "_fde"),
-                    table.index(cand + "_fde")});
+  for (const auto& p : pairs) {
+    cols.push_back({table.index(p.reference_ade), table.index(p.candidate_ade), table.index(p.reference_fde),
+                    table.index(p.candidate_fde)});
   }
   for (std::size_t g = 0; g < groups.size(); ++g) {
     GroupSummary& gs = groups[g];
@@ -366,7 +451,7 @@ std::vector<GroupSummary> summarize(const ScoreTable& table,
     gs.count = rows.size();
     gs.means.assign(ncol, std::numeric_limits<double>::quiet_NaN());
     if (rows.empty()) {
-      for (const auto& [cand, ref] : pairs) gs.comparisons.push_back({cand, ref, std::nullopt, std::nullopt});
+      for (const auto& p : pairs) gs.comparisons.push_back({p.candidate, p.reference, std::nullopt, std::nullopt});
       continue;
     }
     for (std::size_t c = 0; c < ncol; ++c) {
@@ -393,7 +478,7 @@ std::vector<GroupSummary> summarize(const ScoreTable& table,
                                                            config.bootstrap_seed,
                                                            config.bootstrap_confidence);
     for (std::size_t p = 0; p < pairs.size(); ++p) {
-      gs.comparisons.push_back({pairs[p].first, pairs[p].second, intervals[2 * p], intervals[2 * p + 1]});
+      gs.comparisons.push_back({pairs[p].candidate, pairs[p].reference, intervals[2 * p], intervals[2 * p + 1]});
     }
   }
   return groups;

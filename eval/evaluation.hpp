@@ -76,6 +76,10 @@ struct Evaluation {
   std::vector<int> top_k;
   double miss_threshold = 2.0;         // m, from EvalConfig
   std::vector<std::size_t> max_modes;  // largest K seen, per predictor
+  // Fusion: the fused file carries every baseline mode fused (fuse
+  // --all-modes): columns fused_minade_k/_minfde_k/_miss_k, and after Table
+  // 1's comparison one "fused_top<k>" vs "baseline_top<k>" per k.
+  bool fused_modes = false;
   ScoreTable table;
   std::vector<GroupSummary> groups;  // "all", then the six regimes in kRegimeNames order
   std::vector<InputFile> inputs;
@@ -104,5 +108,16 @@ Evaluation evaluate_predictions(const SampleSet& samples, const std::vector<Pred
 std::vector<GroupSummary> summarize(const ScoreTable& table,
                                     const std::vector<std::pair<std::string, std::string>>& pairs,
                                     const EvalConfig& config);
+
+// A comparison on any two pairs of columns (ADE-like, FDE-like).
+struct ComparedColumns {
+  std::string candidate, reference;  // the Comparison's names
+  std::string candidate_ade, reference_ade, candidate_fde, reference_fde;
+};
+ComparedColumns named_columns(const std::string& candidate, const std::string& reference);
+// summarize() on explicit columns; every comparison uses the same bootstrap
+// resamples, so adding one does not move the others.
+std::vector<GroupSummary> summarize_columns(const ScoreTable& table, const std::vector<ComparedColumns>& pairs,
+                                            const EvalConfig& config);
 
 }  // namespace trajfuse

@@ -197,6 +197,47 @@ EvalSample parse_eval_sample(std::string_view line) {
   return s;
 }
 
+namespace {
+
+// A list of [T][2] trajectories. Parsed into a reused scratch list, then the
+// modes are allocated once: growing a vector of 520-byte fixed-capacity
+// trajectories dominated the read time of 100k predictions.
+void read_modes(JsonCursor& c, std::vector<Trajectory>& modes) {
+  if (!c.peek_is('[')) c.fail("field 'modes' must be a non-empty list");
+  thread_local std::vector<Trajectory> scratch;
+  static const std::string modes_field = "modes";
+  c.begin_array();
+  std::size_t k = 0;
+  while (c.next_element()) {
+    if (scratch.size() <= k) scratch.emplace_back();
+    c.trajectory(modes_field, scratch[k++]);
+  }
+  modes.assign(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k));
+}
+
+// K-mode validation shared by predictions and K-mode fused records: K >= 1,
+// one probability a mode (implied 1 for a single mode), equal lengths,
+// bounded coordinates.
+void check_modes(const std::vector<Trajectory>& modes, std::vector<double>& probs, bool has_probs) {
+  if (modes.empty()) throw InputError("field 'modes' must be a non-empty list");
+  if (!has_probs) {
+    if (modes.size() != 1) throw InputError("missing field 'probs' for a multi-mode prediction");
+    probs = {1.0};
+  }
+  if (probs.size() != modes.size()) throw InputError("field 'probs' must have one number per mode");
+  for (const auto& m : modes) check_same_length(m, modes.front(), "modes differ in length");
+  check_probs(probs);
+  for (const auto& m : modes) {
+    for (Eigen::Index t = 0; t < m.rows(); ++t) {
+      if (std::abs(m(t, 0)) > kMaxCoordinate || std::abs(m(t, 1)) > kMaxCoordinate) {
+        check_coordinate(std::abs(m(t, 0)) > kMaxCoordinate ? m(t, 0) : m(t, 1), "modes");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 Prediction parse_prediction(std::string_view line) {
   JsonCursor c(line);
   Prediction p;
@@ -208,19 +249,7 @@ Prediction parse_prediction(std::string_view line) {
       p.id = c.id_value("id");
       has_id = true;
     } else if (key == "modes") {
-      if (!c.peek_is('[')) c.fail("field 'modes' must be a non-empty list");
-      // Parse into a reused scratch list, then allocate the modes once:
-      // growing a vector of 520-byte fixed-capacity trajectories dominated
-      // the read time of 100k predictions.
-      thread_local std::vector<Trajectory> scratch;
-      static const std::string modes_field = "modes";
-      c.begin_array();
-      std::size_t k = 0;
-      while (c.next_element()) {
-        if (scratch.size() <= k) scratch.emplace_back();
-        c.trajectory(modes_field, scratch[k++]);
-      }
-      p.modes.assign(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k));
+      read_modes(c, p.modes);
       has_modes = true;
     } else if (key == "probs") {
       c.numbers("probs", p.probs);
@@ -232,28 +261,15 @@ Prediction parse_prediction(std::string_view line) {
   c.expect_end();
   if (!has_id) missing("id");
   if (!has_modes) missing("modes");
-  if (p.modes.empty()) throw InputError("field 'modes' must be a non-empty list");
-  if (!has_probs) {
-    if (p.modes.size() != 1) throw InputError("missing field 'probs' for a multi-mode prediction");
-    p.probs = {1.0};
-  }
-  if (p.probs.size() != p.modes.size()) throw InputError("field 'probs' must have one number per mode");
-  for (const auto& m : p.modes) check_same_length(m, p.modes.front(), "modes differ in length");
-  check_probs(p.probs);
-  for (const auto& m : p.modes) {
-    for (Eigen::Index t = 0; t < m.rows(); ++t) {
-      if (std::abs(m(t, 0)) > kMaxCoordinate || std::abs(m(t, 1)) > kMaxCoordinate) {
-        check_coordinate(std::abs(m(t, 0)) > kMaxCoordinate ? m(t, 0) : m(t, 1), "modes");
-      }
-    }
-  }
+  check_modes(p.modes, p.probs, has_probs);
   return p;
 }
 
 FusedRecord parse_fused_record(std::string_view line) {
   JsonCursor c(line);
   FusedRecord r;
-  bool has_id = false, has_weights = false, has_fused = false, has_baseline = false;
+  bool has_id = false, has_weights = false, has_fused = false, has_baseline = false, has_modes = false,
+       has_probs = false;
   std::string key;
   thread_local std::vector<double> weights;
   c.begin_object();
@@ -274,6 +290,12 @@ FusedRecord parse_fused_record(std::string_view line) {
     } else if (key == "baseline") {
       c.trajectory("baseline", r.baseline);
       has_baseline = true;
+    } else if (key == "modes") {  // K-mode fusion (fuse --all-modes)
+      read_modes(c, r.modes);
+      has_modes = true;
+    } else if (key == "probs") {
+      c.numbers("probs", r.probs);
+      has_probs = true;
     } else {
       c.skip_value();
     }
@@ -284,6 +306,11 @@ FusedRecord parse_fused_record(std::string_view line) {
   if (!has_fused) missing("fused");
   if (!has_baseline) missing("baseline");
   check_same_length(r.fused, r.baseline, "fields 'fused' and 'baseline' differ in length");
+  if (has_probs && !has_modes) throw InputError("field 'probs' without 'modes'");
+  if (has_modes) {
+    check_modes(r.modes, r.probs, has_probs);
+    check_same_length(r.modes.front(), r.fused, "fields 'modes' and 'fused' differ in length");
+  }
   return r;
 }
 

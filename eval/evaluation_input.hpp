@@ -38,12 +38,16 @@ struct EvalSample {
 
 // kNumFusionCandidates (C_0 and C_1..C_5) comes from predictor/features.hpp.
 
-// One record of `trajfuse fuse`: {"id", "weights": [6], "fused": [T][2], "baseline": [T][2]}.
+// One record of `trajfuse fuse`: {"id", "weights": [6], "fused": [T][2], "baseline": [T][2]},
+// with `fuse --all-modes` also "modes": [K][T][2] (every baseline mode fused)
+// and "probs": [K] (the baseline's).
 struct FusedRecord {
   std::string id;
   std::array<double, kNumFusionCandidates> weights{};
   Trajectory fused;
   Trajectory baseline;
+  std::vector<Trajectory> modes;  // empty: a top-1 record
+  std::vector<double> probs;
 };
 
 // A loaded file: its records in file order, their line numbers (0 when the

@@ -75,14 +75,29 @@ ojson fusion_group(const Evaluation& ev, const GroupSummary& g) {
                                   {"longitudinal", number_or_null(m("pi_accel") + m("pi_decel"))},
                                   {"turning", number_or_null(m("pi_left") + m("pi_right"))}};
   ojson fused_topk = ojson::array();
-  for (int k : ev.top_k) {
-    fused_topk.push_back({{"k", k},
-                          {"min_ade", number_or_null(m("fused_ade"))},
-                          {"min_fde", number_or_null(m("fused_fde"))},
-                          {"miss_rate", number_or_null(m("fused_miss"))}});
+  if (ev.fused_modes) {
+    fused_topk = top_k_json(ev, g, "fused");  // K-mode fusion: the fused modes' own metrics
+  } else {
+    // One fused mode: its minADE_k is its ADE, its miss flag the same for every k.
+    for (int k : ev.top_k) {
+      fused_topk.push_back({{"k", k},
+                            {"min_ade", number_or_null(m("fused_ade"))},
+                            {"min_fde", number_or_null(m("fused_fde"))},
+                            {"miss_rate", number_or_null(m("fused_miss"))}});
+    }
   }
   j["multimodal"] = {{"baseline", {{"modes", ev.max_modes.at(0)}, {"top_k", top_k_json(ev, g, "baseline")}}},
-                     {"fused", {{"modes", 1}, {"top_k", std::move(fused_topk)}}}};
+                     {"fused", {{"modes", ev.max_modes.at(1)}, {"top_k", std::move(fused_topk)}}}};
+  if (ev.fused_modes) {
+    // 1 - fused minADE_k / baseline minADE_k (and FDE), bootstrap intervals.
+    ojson rel = ojson::array();
+    for (std::size_t c = 1; c < g.comparisons.size(); ++c) {
+      ojson e = comparison_json(g.comparisons[c]);
+      e["k"] = ev.top_k.at(c - 1);
+      rel.push_back(std::move(e));
+    }
+    j["multimodal"]["relative_improvement"] = std::move(rel);
+  }
   return j;
 }
 

@@ -99,22 +99,36 @@ std::vector<TextTable> fusion_tables(const Evaluation& ev, const GroupSummary& g
     mm.header.push_back("MR_" + ks);
   }
   std::vector<std::string> base = {"Baseline", std::to_string(ev.max_modes.at(0))};
-  std::vector<std::string> fused = {"Fused", "1"};
+  std::vector<std::string> fused = {"Fused", std::to_string(ev.max_modes.at(1))};
   for (int k : ev.top_k) {
     const std::string ks = std::to_string(k);
     base.push_back(fmt_m(m("baseline_minade_" + ks)));
     base.push_back(fmt_m(m("baseline_minfde_" + ks)));
     base.push_back(fmt_pct(m("baseline_miss_" + ks)));
-    fused.push_back(fmt_m(m("fused_ade")));
-    fused.push_back(fmt_m(m("fused_fde")));
-    fused.push_back(fmt_pct(m("fused_miss")));
+    // K-mode fusion has per-k columns; one fused mode is its own minimum for every k.
+    const bool kmode = ev.fused_modes;
+    fused.push_back(fmt_m(m(kmode ? "fused_minade_" + ks : "fused_ade")));
+    fused.push_back(fmt_m(m(kmode ? "fused_minfde_" + ks : "fused_fde")));
+    fused.push_back(fmt_pct(m(kmode ? "fused_miss_" + ks : "fused_miss")));
   }
   mm.rows = {base, fused};
-  char note[200];
+  if (ev.fused_modes) {
+    std::vector<std::string> rel = {"Fused vs baseline [95 % CI]", ""};
+    for (std::size_t c = 1; c < g.comparisons.size(); ++c) {
+      rel.push_back(fmt_interval(g.comparisons[c].ade));
+      rel.push_back(fmt_interval(g.comparisons[c].fde));
+      rel.push_back("");
+    }
+    mm.rows.push_back(rel);
+  }
+  char note[400];
   std::snprintf(note, sizeof note,
                 "min over the k most probable modes; MR_k: share of samples whose k most probable "
-                "modes all have a max pointwise error > %g m. The fused output is one mode.",
-                ev.miss_threshold);
+                "modes all have a max pointwise error > %g m. %s",
+                ev.miss_threshold,
+                ev.fused_modes ? "Fused: every baseline mode fused with the EKF candidates, the baseline's "
+                                 "probabilities (fuse --all-modes)."
+                               : "The fused output is one mode.");
   mm.note = note;
   out.push_back(std::move(mm));
   return out;

@@ -153,25 +153,39 @@ void leader_features(const LeaderContextConfig& c, const Point2& now, double hea
   }
 }
 
+namespace {
+// One trajectory into the feature frame, point by point.
+void to_local(const FrameTransform& frame, const Trajectory& world, int horizon, Trajectory& local) {
+  local.resize(horizon, 2);
+  for (int t = 0; t < horizon; ++t) local.row(t) = frame.to_local(world.row(t).transpose()).transpose();
+}
+}  // namespace
+
 void FeatureBuilder::build(HistoryView history, const Trajectory& baseline, FusionInputs& in,
                            std::span<double> features, const AgentContext* context) const {
-  const int horizon = layout_.horizon;
+  prepare(history, in);
+  assemble(history, baseline, in, features, context);
+}
+
+void FeatureBuilder::prepare(HistoryView history, FusionInputs& in) const {
   validate_history(history, generator_.config().history);
+  generator_.generate(history, in.ekf);
+  // Section 6: origin q_now, +x along x_hat.theta.
+  in.frame = make_feature_frame(frame_, history.back(), in.ekf.state[UnicycleModel::THETA]);
+  const int horizon = layout_.horizon;
+  for (int k = 0; k < kNumModes; ++k) in.world[k + 1] = in.ekf.candidates[k];
+  for (int k = 1; k < kNumFusionCandidates; ++k) to_local(in.frame, in.world[k], horizon, in.local[k]);
+}
+
+void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, FusionInputs& in,
+                              std::span<double> features, const AgentContext* context) const {
+  const int horizon = layout_.horizon;
   if (baseline.rows() != horizon) {
     throw InputError("baseline has " + std::to_string(baseline.rows()) + " points, expected " +
                      std::to_string(horizon));
   }
-  generator_.generate(history, in.ekf);
-  // Section 6: origin q_now, +x along x_hat.theta.
-  in.frame = make_feature_frame(frame_, history.back(), in.ekf.state[UnicycleModel::THETA]);
   in.world[0] = baseline;
-  for (int k = 0; k < kNumModes; ++k) in.world[k + 1] = in.ekf.candidates[k];
-  for (int k = 0; k < kNumFusionCandidates; ++k) {
-    in.local[k].resize(horizon, 2);
-    for (int t = 0; t < horizon; ++t) {
-      in.local[k].row(t) = in.frame.to_local(in.world[k].row(t).transpose()).transpose();
-    }
-  }
+  to_local(in.frame, in.world[0], horizon, in.local[0]);
   assemble_features(layout_, in.local, in.ekf.mode_probs, in.ekf.motion_summary, features);
   auto offset = static_cast<std::size_t>(layout_.context_offset());
   if (leader_) {

@@ -153,6 +153,14 @@ class FeatureBuilder {
   // `features` (layout().length() numbers). Never allocates.
   void build(HistoryView history, const Trajectory& baseline, FusionInputs& inputs,
              std::span<double> features, const AgentContext* context = nullptr) const;
+  // build() in two halves, so that K baseline modes of one agent share one
+  // EKF run (K-mode fusion, docs/fusion.md): prepare() validates the history
+  // and fills everything but C_0 (EKF, frame, C_1..C_M); assemble() puts
+  // `baseline` in as C_0 and writes phi. build() = prepare() + assemble(),
+  // the same arithmetic, so the numbers are identical.
+  void prepare(HistoryView history, FusionInputs& inputs) const;
+  void assemble(HistoryView history, const Trajectory& baseline, FusionInputs& inputs,
+                std::span<double> features, const AgentContext* context = nullptr) const;
 
   const FeatureLayout& layout() const { return layout_; }
   const CandidateGenerator& generator() const { return generator_; }

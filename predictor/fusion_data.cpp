@@ -36,10 +36,10 @@ void check_unique_ids(const std::vector<std::string>& ids, const std::string& fi
 
 }  // namespace
 
-std::vector<const Trajectory*> match_baselines(const std::vector<Sample>& samples,
-                                               const std::string& samples_name,
-                                               const std::vector<Prediction>& predictions,
-                                               const std::string& predictions_name) {
+std::vector<const Prediction*> match_predictions(const std::vector<Sample>& samples,
+                                                 const std::string& samples_name,
+                                                 const std::vector<Prediction>& predictions,
+                                                 const std::string& predictions_name) {
   std::vector<std::string> sample_ids, prediction_ids;
   for (const auto& s : samples) sample_ids.push_back(s.id);
   for (const auto& p : predictions) prediction_ids.push_back(p.id);
@@ -48,7 +48,7 @@ std::vector<const Trajectory*> match_baselines(const std::vector<Sample>& sample
 
   std::unordered_map<std::string, const Prediction*> by_id;
   for (const auto& p : predictions) by_id.emplace(p.id, &p);
-  std::vector<const Trajectory*> out;
+  std::vector<const Prediction*> out;
   std::vector<std::string> missing;
   for (const auto& s : samples) {
     auto it = by_id.find(s.id);
@@ -56,13 +56,24 @@ std::vector<const Trajectory*> match_baselines(const std::vector<Sample>& sample
       missing.push_back(s.id);
       out.push_back(nullptr);
     } else {
-      out.push_back(&it->second->most_probable());
+      out.push_back(it->second);
     }
   }
   if (!missing.empty()) {
     throw InputError(predictions_name + ": no baseline prediction for " +
                      std::to_string(missing.size()) + " of " + std::to_string(samples.size()) +
                      " samples of " + samples_name + ": " + first_ids(missing));
+  }
+  return out;
+}
+
+std::vector<const Trajectory*> match_baselines(const std::vector<Sample>& samples,
+                                               const std::string& samples_name,
+                                               const std::vector<Prediction>& predictions,
+                                               const std::string& predictions_name) {
+  std::vector<const Trajectory*> out;
+  for (const Prediction* p : match_predictions(samples, samples_name, predictions, predictions_name)) {
+    out.push_back(&p->most_probable());
   }
   return out;
 }

@@ -13,9 +13,14 @@
 
 namespace trajfuse {
 
-// C_0 for each sample: the most probable mode of the prediction with the
-// sample's id. Throws InputError naming both files and the first few ids when
-// a sample has no prediction, an id appears twice in either file.
+// The prediction with each sample's id (K-mode fusion takes all its modes).
+// Throws InputError naming both files and the first few ids when a sample has
+// no prediction, an id appears twice in either file.
+std::vector<const Prediction*> match_predictions(const std::vector<Sample>& samples,
+                                                 const std::string& samples_name,
+                                                 const std::vector<Prediction>& predictions,
+                                                 const std::string& predictions_name);
+// C_0 for each sample: the most probable mode of its prediction (the same checks).
 std::vector<const Trajectory*> match_baselines(const std::vector<Sample>& samples,
                                                const std::string& samples_name,
                                                const std::vector<Prediction>& predictions,

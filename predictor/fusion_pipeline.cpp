@@ -69,27 +69,69 @@ FusionResult FusionPipeline::fuse(HistoryView history, const Trajectory& baselin
   return out;
 }
 
+void FusionPipeline::fuse_modes(HistoryView history, std::span<const Trajectory> modes,
+                                std::span<FusionResult> out, const AgentContext* context) {
+  if (modes.size() != out.size()) throw InputError("fuse_modes: modes and outputs differ in count");
+  const auto length = static_cast<std::size_t>(features_.rows());
+  std::span<double> phi(features_.data(), length);
+  builder_.prepare(history, inputs_);
+  const bool gate = gated(history);
+  for (std::size_t k = 0; k < modes.size(); ++k) {
+    builder_.assemble(history, modes[k], inputs_, phi, context);  // only C_0 changes between modes
+    model_.stats.standardize(phi);
+    finish(inputs_, vector_forward_.forward(phi).data(), gate, out[k]);
+  }
+}
+
 void FusionPipeline::fuse_batch(std::span<const HistoryView> histories,
                                 std::span<const Trajectory* const> baselines,
                                 std::span<FusionResult> out, std::span<const AgentContext> contexts) {
-  if (histories.size() != baselines.size() || histories.size() != out.size() ||
-      (!contexts.empty() && contexts.size() != histories.size())) {
+  if (histories.size() != baselines.size()) {
+    throw InputError("fuse_batch: histories, baselines, contexts and outputs differ in count");
+  }
+  run_columns(histories, [](std::size_t j) { return j; }, baselines, out, contexts);
+}
+
+void FusionPipeline::fuse_modes_batch(std::span<const HistoryView> histories, std::span<const std::size_t> agent_of,
+                                      std::span<const Trajectory* const> baselines, std::span<FusionResult> out,
+                                      std::span<const AgentContext> contexts) {
+  if (agent_of.size() != baselines.size()) throw InputError("fuse_modes_batch: agent_of and baselines differ in count");
+  for (std::size_t j = 0; j < agent_of.size(); ++j) {
+    if (agent_of[j] >= histories.size()) throw InputError("fuse_modes_batch: column names an agent out of range");
+  }
+  run_columns(histories, [agent_of](std::size_t j) { return agent_of[j]; }, baselines, out, contexts);
+}
+
+template <typename AgentOf>
+void FusionPipeline::run_columns(std::span<const HistoryView> histories, AgentOf agent,
+                                 std::span<const Trajectory* const> baselines, std::span<FusionResult> out,
+                                 std::span<const AgentContext> contexts) {
+  if (baselines.size() != out.size() || (!contexts.empty() && contexts.size() != histories.size())) {
     throw InputError("fuse_batch: histories, baselines, contexts and outputs differ in count");
   }
   const auto length = static_cast<std::size_t>(batch_features_.rows());
-  const std::size_t total = histories.size();
+  const std::size_t total = baselines.size();
   for (std::size_t begin = 0; begin < total; begin += kBatchBlock) {
     const auto n = static_cast<Eigen::Index>(std::min<std::size_t>(kBatchBlock, total - begin));
     for (Eigen::Index j = 0; j < n; ++j) {
+      const std::size_t col = begin + static_cast<std::size_t>(j), a = agent(col);
       std::span<double> phi(batch_features_.col(j).data(), length);
-      builder_.build(histories[begin + j], *baselines[begin + j], batch_inputs_[j], phi,
-                     contexts.empty() ? nullptr : &contexts[begin + j]);
+      // The EKF runs once per agent: a column of the same agent as the one
+      // before it copies that column's prepared inputs (C_0 is replaced).
+      if (j > 0 && agent(col - 1) == a) {
+        batch_inputs_[j] = batch_inputs_[j - 1];
+      } else {
+        builder_.prepare(histories[a], batch_inputs_[j]);
+      }
+      builder_.assemble(histories[a], *baselines[col], batch_inputs_[j], phi,
+                        contexts.empty() ? nullptr : &contexts[a]);
       model_.stats.standardize(phi);
     }
     if (n < kBatchBlock) batch_features_.rightCols(kBatchBlock - n).setZero();  // unused columns stay finite
     const auto& logits = batch_forward_.forward_batch(batch_features_);
     for (Eigen::Index j = 0; j < n; ++j) {
-      finish(batch_inputs_[j], logits.col(j).data(), gated(histories[begin + j]), out[begin + j]);
+      const std::size_t col = begin + static_cast<std::size_t>(j);
+      finish(batch_inputs_[j], logits.col(j).data(), gated(histories[agent(col)]), out[col]);
     }
   }
 }

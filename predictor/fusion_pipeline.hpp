@@ -41,6 +41,19 @@ class FusionPipeline {
   void fuse_batch(std::span<const HistoryView> histories, std::span<const Trajectory* const> baselines,
                   std::span<FusionResult> out, std::span<const AgentContext> contexts = {});
 
+  // K-mode fusion (docs/fusion.md "K-mode fusion"): every mode of a K-mode
+  // baseline is fused as C_0 with the same EKF candidates C_1..C_M, which are
+  // computed once per agent. Column j fuses baselines[j] with the history and
+  // context of agent agent_of[j] (columns of one agent must be adjacent); the
+  // numbers are those of fuse_batch() with baselines[j] as the agent's C_0,
+  // bit for bit, whatever the column's position in its block.
+  void fuse_modes_batch(std::span<const HistoryView> histories, std::span<const std::size_t> agent_of,
+                        std::span<const Trajectory* const> baselines, std::span<FusionResult> out,
+                        std::span<const AgentContext> contexts = {});
+  // One agent's K modes: out[k] is modes[k] fused (single-agent arithmetic, as fuse()).
+  void fuse_modes(HistoryView history, std::span<const Trajectory> modes, std::span<FusionResult> out,
+                  const AgentContext* context = nullptr);
+
   // The candidates, EKF state and frame of the last single-agent fuse() call.
   const FusionInputs& last_inputs() const { return inputs_; }
   const FusionModel& model() const { return model_; }
@@ -49,6 +62,10 @@ class FusionPipeline {
  private:
   void finish(const FusionInputs& inputs, const double* logits, bool gated, FusionResult& out) const;
   bool gated(HistoryView history) const;
+  // fuse_batch and fuse_modes_batch: column j is (agent agent(j), baselines[j]).
+  template <typename AgentOf>
+  void run_columns(std::span<const HistoryView> histories, AgentOf agent, std::span<const Trajectory* const> baselines,
+                   std::span<FusionResult> out, std::span<const AgentContext> contexts);
 
   FusionModel model_;
   FeatureBuilder builder_;

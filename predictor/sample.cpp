@@ -40,13 +40,15 @@ void size_from_json(const nlohmann::json& j, double& length, double& width) {
 
 }  // namespace
 
-const Trajectory& Prediction::most_probable() const {
+std::size_t Prediction::most_probable_index() const {
   std::size_t best = 0;
   for (std::size_t k = 1; k < probs.size(); ++k) {
     if (probs[k] > probs[best]) best = k;
   }
-  return modes.at(best);
+  return best;
 }
+
+const Trajectory& Prediction::most_probable() const { return modes.at(most_probable_index()); }
 
 std::vector<Point2> points_from_json(const nlohmann::json& j, const std::string& name) {
   if (!j.is_array()) throw InputError("field '" + name + "' must be a list of [x, y] points");

@@ -50,6 +50,7 @@ struct Prediction {
   std::vector<double> probs;
   // C_0 of method.md section 1: the most probable mode (first on ties).
   const Trajectory& most_probable() const;
+  std::size_t most_probable_index() const;
 };
 
 // JSON conversion. Parsing validates fully (types, finiteness, lengths) and
