@@ -27,6 +27,7 @@ struct TrainFusionOptions {
   std::string out;
   std::string timing;
   int epochs = 0;
+  int seed = -1;  // -1: the config's training.seed
   bool quiet = false;
 };
 
@@ -47,6 +48,7 @@ int run_train_fusion(const TrainFusionOptions& opt) {
       .check();
   FusionConfig config = opt.config.empty() ? FusionConfig{} : load_fusion_config(opt.config);
   if (opt.epochs > 0) config.epochs = opt.epochs;
+  if (opt.seed >= 0) config.seed = opt.seed;
   const PredictorConfig predictor =
       opt.predictor_config.empty() ? PredictorConfig{} : load_predictor_config(opt.predictor_config);
 
@@ -127,6 +129,8 @@ void add_train_fusion_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--out", opt->out, "checkpoint JSON to write")->required();
   sub->add_option("--timing", opt->timing, "also write wall times to this timing.json");
   sub->add_option("--epochs", opt->epochs, "override training.epochs")->check(CLI::PositiveNumber);
+  sub->add_option("--seed", opt->seed, "override training.seed (initialisation and shuffling)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--quiet", opt->quiet, "no per-epoch progress");
   commands.add(sub, [opt] { return run_train_fusion(*opt); });
 }

@@ -67,6 +67,8 @@ StudyConfig from_node(const YAML::Node& node, const std::string& name, const std
   cl.read("config", c.closed_loop.config);
   cl.finish();
 
+  c.transfer = read_study_transfer(root);
+
   YamlMap quick = root.child("quick");
   quick.read("duration", c.quick.duration);
   quick.read("baseline_epochs", c.quick.baseline_epochs);
@@ -116,6 +118,7 @@ void StudyConfig::validate(const std::string& where) const {
       bad("closed_loop.seeds", "must satisfy 0 <= from <= to");
     }
   }
+  validate_study_transfer(transfer, where);
   if (!(quick.duration > 0)) bad("quick.duration", "must be positive");
   if (quick.baseline_epochs < 1) bad("quick.baseline_epochs", "must be at least 1");
   if (quick.fusion_epochs < 1) bad("quick.fusion_epochs", "must be at least 1");
@@ -176,6 +179,8 @@ std::string study_config_json(const StudyConfig& c) {
                       {"seeds", {{"from", c.closed_loop.seed_from}, {"to", c.closed_loop.seed_to}}},
                       {"predictors", c.closed_loop.predictors},
                       {"config", c.closed_loop.config}};
+  // Only when on: a config without the section keeps the hash (plan.json) it always had.
+  if (c.transfer.enabled) j["transfer"] = study_transfer_json(c.transfer);
   j["quick"] = {{"duration", c.quick.duration},
                 {"baseline_epochs", c.quick.baseline_epochs},
                 {"fusion_epochs", c.quick.fusion_epochs},

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "studies/transfer_config.hpp"
+
 namespace YAML {
 class Node;
 }
@@ -54,6 +56,7 @@ struct StudyConfig {
   int fusion_epochs = 0;    // 0: the fusion config's own
   std::string eval_config = "eval.yaml";
   StudyClosedLoop closed_loop;
+  StudyTransfer transfer;  // paper Table 2 (studies/transfer_config.hpp); off unless the config has it
   StudyQuick quick;
 
   // Where it was read from ("" = built-in defaults, paths then relative to

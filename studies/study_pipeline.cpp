@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "eval/eval_config.hpp"
 #include "predictor/checkpoint_io.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
@@ -15,6 +16,7 @@
 #include "studies/study_report.hpp"
 #include "studies/sweep_grid.hpp"
 #include "studies/sweep_runner.hpp"
+#include "studies/transfer_steps.hpp"
 
 namespace trajfuse::sim {
 
@@ -201,12 +203,17 @@ std::vector<StudyStep> study_steps(const StudyConfig& c, const std::string& out_
                       "--config", c.resolve(c.closed_loop.config), "--jobs", std::to_string(c.jobs), "--out", cl},
                      {join(cl, "manifest.json")}});
   }
+  append_transfer_steps(c, out_dir, steps);  // paper Table 2, when the config has a transfer section
   return steps;
 }
 
 void run_study(const StudyConfig& config_in, const StudyOptions& opt) {
   const StudyConfig c = opt.quick ? config_in.quick_variant() : config_in;
   c.validate(c.file.empty() ? "run config" : c.file);
+  if (c.transfer.enabled) {
+    // Before anything runs: a K-mode row needs its k among the evaluation's top_k.
+    check_transfer_top_k(c.transfer, load_eval_config(c.resolve(c.eval_config)).top_k, c.resolve(c.eval_config));
+  }
   const fs::path out(opt.out_dir);
   if (fs::exists(join(out, "manifest.json"))) {
     check_plan(c, out, opt.quick);
@@ -216,6 +223,7 @@ void run_study(const StudyConfig& config_in, const StudyOptions& opt) {
   fs::create_directories(out);
   check_plan(c, out, opt.quick);
   for (const char* d : {"data", "models", "predictions", "evaluation", "logs"}) fs::create_directories(out / d);
+  if (c.transfer.enabled) fs::create_directories(out / "transfer");
   nlohmann::ordered_json timing;
   timing["format"] = "trajfuse.timing/1";
   const auto t0 = std::chrono::steady_clock::now();
@@ -302,6 +310,7 @@ void run_study(const StudyConfig& config_in, const StudyOptions& opt) {
   m["files"] = {"report.md", "report.html", "study_metrics.json", "data/", "models/", "predictions/",
                 "evaluation/", "sim/"};
   if (c.closed_loop.enabled) m["files"].push_back("closed_loop/");
+  if (c.transfer.enabled) m["files"].push_back("transfer/");
   write_text_file_atomic(join(out, "manifest.json"), dump_json(m) + "\n");
   if (opt.log) *opt.log << "trajfuse run: report -> " << join(out, "report.html") << '\n';
 }

@@ -12,6 +12,7 @@
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
 #include "studies/sweep_runner.hpp"
+#include "studies/transfer_report.hpp"
 
 namespace trajfuse::sim {
 
@@ -330,6 +331,32 @@ StudyReport write_study_report(const StudyConfig& c, const std::string& out_dir,
                         fixed(number_at(m, {"caught"}), 0) + " / " + fixed(number_at(m, {"events"}), 0)});
     }
     b.push_back(w);
+  }
+
+  // Paper Table 2: the fusion applied to several frozen predictors.
+  if (c.transfer.enabled) {
+    const std::vector<TransferRow> rows = read_transfer_rows(c, out_dir);
+    for (const auto& [k, v] : transfer_metrics(rows)) r.metrics[k] = v;
+    write_text_file_atomic((out / "transfer" / "transfer.json").string(), dump_json(transfer_json(c, rows)) + "\n");
+    b.push_back(make_block(K::kHeading, "## Applicability across predictors (paper Table 2)"));
+    b.push_back(make_block(K::kParagraph,
+        "Each frozen predictor fused with the EKF candidates by fusion models trained with seeds " +
+        join_seeds(c.transfer.seeds) + " on the run's training split (checkpoint chosen on the held-out one); "
+        "reduction = 1 - fused / predictor on the evaluation seeds, mean +- sample std over the seeds. "
+        "minADE_k rows fuse every mode of the predictor (K-mode fusion). Per seed: transfer/transfer.json."));
+    Block t = make_table({"predictor", "kind", "metric", "predictor ADE", "fused ADE", "ADE reduction",
+                          "predictor FDE", "fused FDE", "FDE reduction", "seeds"});
+    auto pm = [](const MeanStd& m) {
+      return std::isfinite(m.mean) ? fixed(100.0 * m.mean, 2) + " +- " + fixed(100.0 * m.std, 2) + " %" : "n/a";
+    };
+    for (const auto& row : rows) {
+      const MeanStd a = mean_std(row.ade_reduction);
+      t.rows.push_back({row.name, row.predictor, row.metric, fixed(row.baseline_ade, 3),
+                        fixed(mean_std(row.fused_ade).mean, 3), pm(a), fixed(row.baseline_fde, 3),
+                        fixed(mean_std(row.fused_fde).mean, 3), pm(mean_std(row.fde_reduction)),
+                        std::to_string(a.n) + " / " + std::to_string(c.transfer.seeds.size())});
+    }
+    b.push_back(t);
   }
 
   const fs::path cl_md = out / "closed_loop" / "closed_loop.md";

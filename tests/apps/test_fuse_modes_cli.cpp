@@ -190,3 +190,25 @@ TEST(FuseAllModes, EvaluateModelAllModesEqualsTheFileRoute) {
 
 }  // namespace
 }  // namespace trajfuse
+
+namespace trajfuse {
+namespace {
+
+// train-fusion --seed (the transfer study's fusion training seeds): the same
+// seed gives the same checkpoint bytes, another seed another model.
+TEST(TrainFusionSeed, SameSeedSameCheckpointOtherSeedOtherModel) {
+  Files f;
+  auto train = [&](const std::string& out, const std::string& seed) {
+    return test::run_cli("train-fusion --train " + f.train + " --heldout " + f.heldout + " --baseline " + f.baseline +
+                         " --config " + f.config + " --seed " + seed + " --out " + out + " --quiet");
+  };
+  ASSERT_EQ(train(f.dir.file("a.json"), "7").exit_code, 0);
+  ASSERT_EQ(train(f.dir.file("b.json"), "7").exit_code, 0);
+  ASSERT_EQ(train(f.dir.file("c.json"), "8").exit_code, 0);
+  EXPECT_EQ(test::read_file(f.dir.file("a.json")), test::read_file(f.dir.file("b.json")));
+  EXPECT_NE(test::read_file(f.dir.file("a.json")), test::read_file(f.dir.file("c.json")));
+  EXPECT_EQ(train(f.dir.file("d.json"), "-1").exit_code, 2);  // not a seed
+}
+
+}  // namespace
+}  // namespace trajfuse
