@@ -8,8 +8,9 @@ JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 # The sanitizer build (tests/fuzz/README.md): clang, no SUMO, every library
-# instrumented for ASan, UBSan and libFuzzer's coverage, unity-built (a few
-# large translation units) to keep it short. It holds the fuzz targets and the
+# instrumented for ASan, UBSan and libFuzzer's coverage, the libraries
+# unity-built (a few large translation units) to keep it short, the tests not
+# (tests/CMakeLists.txt says why). It holds the fuzz targets and the
 # unit tests that need no SUMO (test_predictor, test_eval, the CLI they run).
 SAN_BUILD ?= build-san
 FUZZ_TIME ?= 600

@@ -16,6 +16,10 @@ function(trajfuse_test_suite name)
     return()
   endif()
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.cpp)
+  # Never unity-built (the sanitizer build, Makefile, unity-builds the libraries):
+  # test files define file-local helpers and constants of the same names
+  # (kDt, config(), ...), and any new test file would shift the batches.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   trajfuse_precompile(${name} <gtest/gtest.h>)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
@@ -28,11 +32,6 @@ function(trajfuse_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-# Unity builds (the fuzz and sanitizer build, Makefile) merge test files into
-# one translation unit: these define a file-local helper of the same name as
-# another test's, or count allocations through file-local state.
-set_source_files_properties(predictor/test_context_net.cpp predictor/test_fusion_allocation.cpp
-  predictor/test_allocation_free.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 trajfuse_test_suite(test_predictor DIRS predictor LIBS trajfuse_predictor)
 # hostile/: the real CLI on spoiled files (issue 17), each case under `timeout 20`.
 trajfuse_test_suite(test_eval DIRS common formats eval apps hostile LIBS trajfuse_eval)
