@@ -34,13 +34,13 @@ families:
     levels: [20, 14, 10, 7, 4, 2]
     quick_levels: [20, 10, 4]
   merge_squeeze:
-    scenario: ../scenarios/conflict_merge_cut_in.yaml
-    description: "On the merge, a car squeezes in 2 m ahead and brakes; it cuts in ever slower than the ego."
-    parameter: stressors.ego_events.0.cut_speed_delta
-    label: "speed of the cut-in relative to the ego (m/s)"
-    range: [-12, 4]
-    levels: [2, 0, -2, -4, -6, -8]
-    quick_levels: [2, -2, -8]
+    scenario: ../scenarios/stress_merge_squeeze.yaml
+    description: "In sparse traffic on the merge, a car squeezes in 2 m ahead, slowing to 2 m/s below the ego's speed, and brakes ever harder."
+    parameter: stressors.ego_events.0.brake_decel
+    label: "squeezing car's braking after the lane change (m/s^2)"
+    range: [0, 9]
+    levels: [2, 4, 5, 6, 7.5, 9]
+    quick_levels: [2, 5, 9]
   red_light_runner:
     scenario: ../scenarios/conflict_urban_red_light.yaml
     description: "A car runs its red light across the ego's path; it arrives ever closer to the ego's own arrival."
@@ -50,13 +50,21 @@ families:
     levels: [3, 2, 1.5, 1, 0.5, 0]
     quick_levels: [3, 1, 0]
   lead_two_stage_brake:
-    scenario: ../scenarios/conflict_lead_two_stage_brake.yaml
-    description: "A leader 12 m ahead brakes gently (1.5 m/s^2 for 3 s), then harder: the regime shows in its history."
+    scenario: ../scenarios/stress_lead_two_stage_brake.yaml
+    description: "In sparse traffic a leader cuts in 12 m ahead, brakes gently (1.5 m/s^2 for 3 s), then harder: the regime shows in its history."
     parameter: stressors.ego_events.0.brake_decel
     label: "second-stage deceleration (m/s^2)"
     range: [0, 9]
-    levels: [3, 4.5, 6, 7, 8, 9]
-    quick_levels: [3, 6, 9]
+    levels: [1.5, 3, 4.5, 6, 7.5, 9]
+    quick_levels: [1.5, 4.5, 9]
+  pull_out:
+    scenario: ../scenarios/stress_pull_out.yaml
+    description: "On a sparse two-lane street a car pulls away from standstill beside the ego and changes into its lane 15 m ahead; the gentler the pull-away, the slower it enters."
+    parameter: stressors.ego_events.0.pull_accel
+    label: "pull-away acceleration (m/s^2)"
+    range: [0.1, 6]
+    levels: [3, 2, 1.5, 1, 0.5, 0.25]
+    quick_levels: [3, 1, 0.25]
 quick:                       # --quick: a first look in under 2 minutes
   seeds: [1, 2]
   variants: [cv, ekf_mean, fused, oracle]

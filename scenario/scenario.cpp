@@ -277,8 +277,8 @@ void validate_scenario(const Scenario& s, const std::string& where) {
     const EgoEvent& e = st.ego_events[i];
     const std::string k = "stressors.ego_events[" + std::to_string(i) + "]";
     if (!s.ego) bad(k, "needs an ego (key 'ego')");
-    if (e.kind != "cut_in" && e.kind != "red_light_runner") {
-      bad(k + ".kind", "must be cut_in or red_light_runner");
+    if (e.kind != "cut_in" && e.kind != "pull_out" && e.kind != "red_light_runner") {
+      bad(k + ".kind", "must be cut_in, pull_out or red_light_runner");
     }
     if (!(e.at >= 0)) bad(k + ".at", "must be >= 0");
     if (e.side != "left" && e.side != "right") bad(k + ".side", "must be left or right");
@@ -293,6 +293,9 @@ void validate_scenario(const Scenario& s, const std::string& where) {
     positive(k + ".trigger_distance", e.trigger_distance);
     if (!(e.runner_speed >= 0 && e.runner_speed <= 30.0)) bad(k + ".runner_speed", "must be in [0, 30] m/s (0 = the approach's limit)");
     if (!(std::fabs(e.arrival_offset) <= 10.0)) bad(k + ".arrival_offset", "must be in [-10, 10] s");
+    if (!(e.runner_accel >= 0 && e.runner_accel <= 6.0)) bad(k + ".runner_accel", "must be in [0, 6] m/s^2");
+    if (!(e.ahead >= 0 && e.ahead <= 200.0)) bad(k + ".ahead", "must be in [0, 200] m");
+    if (!(e.pull_accel > 0 && e.pull_accel <= 6.0)) bad(k + ".pull_accel", "must be in (0, 6] m/s^2");
     if (e.kind == "red_light_runner" && e.route.size() < 2) {
       bad(k + ".route", "needs the crossing approach edge and at least one edge after the junction");
     }

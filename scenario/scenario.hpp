@@ -190,7 +190,7 @@ struct AssertiveLaneChanges {
 // "Conflict scenarios"): the harness adds the intruding vehicle itself, so
 // the conflict happens on every seed. Needs an ego.
 struct EgoEvent {
-  std::string kind = "cut_in";  // cut_in | red_light_runner
+  std::string kind = "cut_in";  // cut_in | pull_out | red_light_runner
   double at = 10.0;             // s after the ego entered the network (earliest start)
   // cut_in: an intruder enters the lane beside the ego (`side`: left or
   // right, the other one if that does not exist) `behind` m behind it,
@@ -221,6 +221,14 @@ struct EgoEvent {
   // happens at all is decided by the seed's traffic, not by the difficulty
   // (docs/stress.md "Why the curves were flat").
   bool free_approach = false;
+  // pull_out: a car is added standing in the lane beside the ego (`side`),
+  // its rear `ahead` m ahead of the ego's front; it accelerates at
+  // `pull_accel` m/s^2 along its lane (up to the lane's limit) and, once the
+  // faster ego has closed to `gap` m, changes into the ego's lane over
+  // `lane_change_duration` s, still accelerating. Its standstill and
+  // acceleration are in its history before it enters the ego's lane.
+  double ahead = 40.0;
+  double pull_accel = 2.0;
   // red_light_runner: once the ego is `trigger_distance` m from the end of
   // its lane and has green, a vehicle is added on `route` (first edge: the
   // crossing approach), placed to reach the end of that edge when the ego
@@ -232,6 +240,11 @@ struct EgoEvent {
   double trigger_distance = 60.0;
   double runner_speed = 0.0;
   double arrival_offset = 0.0;
+  // `runner_accel` (m/s^2, 0 = none, as before): the runner reaches the end
+  // of its approach at the same moment and speed, but accelerating at this
+  // rate from a lower speed (from standstill if it must), so that its
+  // acceleration is in its history before the conflict (docs/stress.md).
+  double runner_accel = 0.0;
 };
 
 struct Stressors {

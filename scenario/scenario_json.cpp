@@ -129,6 +129,11 @@ Json stressors_json(const Stressors& st) {
       if (e.pre_brake_duration != 0.0) events.back()["pre_brake_duration"] = e.pre_brake_duration;
       if (e.arrival_offset != 0.0) events.back()["arrival_offset"] = e.arrival_offset;
       if (e.free_approach) events.back()["free_approach"] = true;
+      if (e.runner_accel != 0.0) events.back()["runner_accel"] = e.runner_accel;
+      if (e.kind == "pull_out") {
+        events.back()["ahead"] = e.ahead;
+        events.back()["pull_accel"] = e.pull_accel;
+      }
     }
     j["ego_events"] = events;
   }

@@ -186,10 +186,13 @@ void read_stressors(YamlMap m, Stressors& st) {
       e.read("pre_brake_decel", ev.pre_brake_decel);
       e.read("pre_brake_duration", ev.pre_brake_duration);
       e.read("free_approach", ev.free_approach);
+      e.read("ahead", ev.ahead);
+      e.read("pull_accel", ev.pull_accel);
       e.read("route", ev.route);
       e.read("trigger_distance", ev.trigger_distance);
       e.read("runner_speed", ev.runner_speed);
       e.read("arrival_offset", ev.arrival_offset);
+      e.read("runner_accel", ev.runner_accel);
       e.finish();
       st.ego_events.push_back(std::move(ev));
     }

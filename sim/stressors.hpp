@@ -97,7 +97,8 @@ class EgoEventEngine {
   // libsumo loadState, which restores vehicles but not their TraCI modes).
   void reapply(const SumoSession& session) const;
 
-  // {"cut_in": started, "red_light_runner": started, "skipped": n}
+  // {"cut_in": started, "red_light_runner": started, "skipped": n}, plus
+  // "pull_out": started where the scenario has one
   nlohmann::ordered_json counts_json() const;
   bool empty() const { return events_.empty(); }
 
@@ -110,14 +111,17 @@ class EgoEventEngine {
     std::int64_t phase_ms = 0;  // when the phase began
     double speed = 0.0;         // m/s held (approach, cut) or at the start of braking
     int target_lane = 0;
+    std::int64_t target_ms = 0;  // pull_out: when its lane change began
+    double start_speed = 0.0;    // red_light_runner: m/s it is added at (below `speed` with runner_accel)
   };
   void step_cut_in(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void step_runner(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
+  void step_pull_out(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void release(const SumoSession& session, State& e) const;
 
   std::vector<State> events_;
   std::string ego_, type_;
-  std::size_t started_cut_ins_ = 0, started_runners_ = 0, skipped_ = 0;
+  std::size_t started_cut_ins_ = 0, started_runners_ = 0, started_pull_outs_ = 0, skipped_ = 0;
 };
 
 }  // namespace trajfuse::sim

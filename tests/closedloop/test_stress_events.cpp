@@ -8,10 +8,10 @@
 
 #include <cmath>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "formats/csv.hpp"
 #include "tests/support/sim_test_support.hpp"
 
 namespace trajfuse::sim {
@@ -24,27 +24,15 @@ struct TrackRow {
   std::string lane;
 };
 
-// Every recorded row of one agent in tracks.csv, in time order (header-driven).
+// Every recorded row of one agent in tracks.csv, in time order (read by
+// header name with the project's CSV reader).
 std::vector<TrackRow> agent_rows(const std::string& tracks_csv, const std::string& agent) {
-  std::stringstream in(test::read_file(tracks_csv));
-  std::string line;
-  std::getline(in, line);
-  const auto split = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::stringstream ss(l);
-    std::string c;
-    while (std::getline(ss, c, ',')) f.push_back(c);
-    return f;
-  };
-  const auto header = split(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  const CsvTable table(tracks_csv, {"agent", "t", "x", "y", "speed", "accel", "lane"});
   std::vector<TrackRow> rows;
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    if (f.size() != header.size() || f[col.at("agent")] != agent) continue;
-    rows.push_back({std::stod(f[col.at("t")]), std::stod(f[col.at("x")]), std::stod(f[col.at("y")]),
-                    std::stod(f[col.at("speed")]), std::stod(f[col.at("accel")]), f[col.at("lane")]});
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (table.text(i, "agent") != agent) continue;
+    rows.push_back({table.number(i, "t"), table.number(i, "x"), table.number(i, "y"), table.number(i, "speed"),
+                    table.number(i, "accel"), table.text(i, "lane")});
   }
   return rows;
 }
@@ -142,6 +130,36 @@ TEST(StressEvents, CutInGapMovesTheOutcome) {
   EXPECT_GE(b.metrics.at("collisions").get<int>(), 1);
   EXPECT_EQ(c.metrics.at("collisions").get<int>(), 0);
   EXPECT_GE(d.metrics.at("collisions").get<int>(), 1);
+}
+
+// pull_out: the car stands beside the ego, pulls away at pull_accel (2 Hz
+// rows: 0.5 s x 1 m/s^2 = 0.5 m/s per row while it accelerates in its own
+// lane) and then enters the ego's lane ahead of it; the gentler the
+// pull-away, the slower it enters. Seed 1, cv: no collision at 2 m/s^2, a
+// collision at 0.5 (measured, docs/stress.md "Measured").
+TEST(StressEvents, PullOutFromStandstillEntersTheEgosLaneAndItsAccelerationMovesTheOutcome) {
+  TempDir one;
+  const CliRun a = closed_loop(one, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=1");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(a.metrics.at("ego_events").at("pull_out").get<int>(), 1);
+  const auto rows = agent_rows(one.file("tracks.csv"), "ego_conflict_0");
+  ASSERT_GE(rows.size(), 4u);
+  EXPECT_LT(rows.front().speed, 0.6) << "added standing (its first row is at most 0.5 s into the pull-away)";
+  int accelerating = 0;
+  for (std::size_t i = 1; i < rows.size() && rows[i].lane == rows.front().lane; ++i) {
+    if (std::abs(rows[i].speed - rows[i - 1].speed - 0.5) < 0.05) ++accelerating;
+  }
+  EXPECT_GE(accelerating, 3) << "pulls away at 1 m/s^2 in its own lane for 1.5 s or more";
+  EXPECT_GE(ticks_ahead_in_ego_lane(one.file("tracks.csv")), 2);  // then in the ego's lane, ahead of it
+
+  TempDir easy, hard;
+  const CliRun e = closed_loop(easy, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=2");
+  const CliRun h = closed_loop(hard, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=0.5");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  EXPECT_EQ(e.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(ticks_ahead_in_ego_lane(easy.file("tracks.csv")), 2);  // the easy level had its pull-out too
+  EXPECT_GE(h.metrics.at("collisions").get<int>(), 1);
 }
 
 }  // namespace
