@@ -75,6 +75,13 @@ int runner_speed_mode(const EgoEvent& ev) {
   return ev.runner_accel > 0.0 ? (kSpeedModeIgnoreRightOfWay & ~2) : kSpeedModeIgnoreRightOfWay;
 }
 
+// SUMO caps a TraCI speed change at the vehicle's own acceleration (2.6
+// m/s^2 for the families' car) whatever the speed mode says (measured: a
+// runner asked for 6 m/s^2 gained 2.6): raise this vehicle's own limit.
+void lift_accel_limit(const std::string& id, double accel) {
+  if (accel > Vehicle::getAccel(id)) Vehicle::setAccel(id, accel);
+}
+
 std::string number(double v) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.3f", v);
@@ -316,6 +323,7 @@ void EgoEventEngine::step_runner(const SumoSession& session, State& e, std::int6
         if (e.phase_ms < 0) {
           e.phase_ms = t_ms;
           Vehicle::setSpeedMode(e.id, runner_speed_mode(ev));
+          if (ev.runner_accel > 0.0) lift_accel_limit(e.id, ev.runner_accel);
         }
         if (t_ms >= e.phase_ms + kRunnerHoldMs) {
           release(session, e);
@@ -384,6 +392,7 @@ void EgoEventEngine::step_pull_out(const SumoSession& session, State& e, std::in
           e.phase_ms = t_ms;
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
           Vehicle::setSpeedMode(e.id, kSpeedModeNoAccelLimit);
+          lift_accel_limit(e.id, ev.pull_accel);
         }
         accelerate();
         if (Vehicle::getRoadID(e.id) == Vehicle::getRoadID(ego_) && !internal_lane(Vehicle::getLaneID(ego_))) {
