@@ -99,6 +99,22 @@ TEST(ScenarioOverrides, RunnerSpeedAndArrivalOffsetAreCheckedKeys) {
                InputError);
 }
 
+// The keys of the runner's acceleration and of the pull-out (issue 20), checked the same way.
+TEST(ScenarioOverrides, RunnerAccelAndPullOutKeysAreChecked) {
+  const Scenario s = load_scenario_with_overrides(red_light(), {parse_override("stressors.ego_events.0.runner_accel=4.5")});
+  EXPECT_EQ(s.stressors.ego_events[0].runner_accel, 4.5);
+  EXPECT_THROW(load_scenario_with_overrides(red_light(), {parse_override("stressors.ego_events.0.runner_accel=-1")}),
+               InputError);
+  const std::string pull = source_dir() + "/scenarios/stress_pull_out.yaml";
+  const Scenario p = load_scenario_with_overrides(pull, {parse_override("stressors.ego_events.0.pull_accel=1.5")});
+  EXPECT_EQ(p.stressors.ego_events[0].kind, "pull_out");
+  EXPECT_EQ(p.stressors.ego_events[0].pull_accel, 1.5);
+  EXPECT_EQ(p.stressors.ego_events[0].ahead, 40.0);
+  EXPECT_THROW(load_scenario_with_overrides(pull, {parse_override("stressors.ego_events.0.pull_accel=0")}), InputError);
+  EXPECT_THROW(load_scenario_with_overrides(pull, {parse_override("stressors.ego_events.0.ahead=-5")}), InputError);
+  EXPECT_THROW(load_scenario_with_overrides(pull, {parse_override("stressors.ego_events.0.kind=pull_in")}), InputError);
+}
+
 TEST(ClosedLoopSetOption, UnknownKeyExitsTwoNamingTheKey) {
   const auto r = run_cli("closed-loop --scenario " + brake() +
                          " --seeds 1 --predictor cv --set stressors.ego_events.0.brake_decl=5 --out /tmp/unused-cl-set");
