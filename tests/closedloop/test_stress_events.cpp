@@ -162,5 +162,24 @@ TEST(StressEvents, PullOutFromStandstillEntersTheEgosLaneAndItsAccelerationMoves
   EXPECT_GE(h.metrics.at("collisions").get<int>(), 1);
 }
 
+// red_light_runner with runner_accel: the runner pulls up to the street's
+// speed at the scripted rate, beyond its type's 2.6 m/s^2 (2 Hz rows: 0.5 s x
+// 6 m/s^2 = 3 m/s per row; before its own limit was raised it gained 1.3).
+// On seed 1 cv still lets it pass without a collision (measured: the family
+// does not separate, docs/stress.md "Measured").
+TEST(StressEvents, AnAcceleratingRedLightRunnerAcceleratesAtTheScriptedRate) {
+  TempDir d;
+  const CliRun r = closed_loop(d, "stress_red_light_runner", 1, "cv", "--set stressors.ego_events.0.runner_accel=6");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.metrics.at("ego_events").at("red_light_runner").get<int>(), 1);
+  const auto rows = agent_rows(d.file("tracks.csv"), "ego_conflict_0");
+  int accelerating = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (std::abs(rows[i].speed - rows[i - 1].speed - 3.0) < 0.05) ++accelerating;
+  }
+  EXPECT_GE(accelerating, 4) << "from about 2 m/s to the street's 20 m/s at 6 m/s^2 takes 3 s";
+  EXPECT_EQ(r.metrics.at("collisions").get<int>(), 0);
+}
+
 }  // namespace
 }  // namespace trajfuse::sim
