@@ -1,55 +1,42 @@
 #include "eval/eval_config.hpp"
 
-#include "predictor/config_reader.hpp"
+#include "predictor/config_keys.hpp"
 #include "predictor/errors.hpp"
 
 namespace trajfuse {
 
 namespace {
 
-void read_regime(YamlMap& m, RegimeConfig& r) {
-  m.read("stationary_speed", r.stationary_speed);
-  m.read("min_heading_step", r.min_heading_step);
-  m.read("turn_threshold", r.turn_threshold);
-  m.read("accel_threshold", r.accel_threshold);
-  m.finish();
+// Every key of configs/eval.yaml with the rule its value obeys.
+void declare_keys(ConfigKeys& k, EvalConfig& c) {
+  k.add("regime.stationary_speed", c.regime.stationary_speed, {non_negative()})
+      .add("regime.min_heading_step", c.regime.min_heading_step, {non_negative()})
+      .add("regime.turn_threshold", c.regime.turn_threshold, {positive()})
+      .add("regime.accel_threshold", c.regime.accel_threshold, {positive()})
+      .add("metrics.top_k", c.top_k, {rule([](double x) { return x >= 1; }, "entries must be at least 1")})
+      .add("metrics.miss_threshold", c.miss_threshold, {positive()})
+      .add("consistency.baseline_tolerance", c.baseline_tolerance, {non_negative()})
+      .add("consistency.weight_sum_tolerance", c.weight_sum_tolerance, {non_negative()})
+      .add("bootstrap.resamples", c.bootstrap_resamples, {at_least(1)})
+      .add("bootstrap.confidence", c.bootstrap_confidence,
+           {rule([](double x) { return x > 0 && x < 1; }, "must be in (0, 1)")})
+      .add("report.examples_per_regime", c.examples_per_regime, {non_negative()})
+      .add("report.cdf_max_points", c.cdf_max_points, {at_least(2)});
 }
 
 EvalConfig from_node(const YAML::Node& root_node, const std::string& name) {
   EvalConfig c;
-  YamlMap root(root_node, name, "");
-
-  YamlMap regime = root.child("regime");
-  read_regime(regime, c.regime);
-
-  YamlMap metrics = root.child("metrics");
-  metrics.read("top_k", c.top_k);
-  metrics.read("miss_threshold", c.miss_threshold);
-  metrics.finish();
-
-  YamlMap consistency = root.child("consistency");
-  consistency.read("baseline_tolerance", c.baseline_tolerance);
-  consistency.read("weight_sum_tolerance", c.weight_sum_tolerance);
-  consistency.finish();
-
-  YamlMap bootstrap = root.child("bootstrap");
-  bootstrap.read("resamples", c.bootstrap_resamples);
-  int seed = static_cast<int>(c.bootstrap_seed);
-  bootstrap.read("seed", seed);
-  if (seed < 0) bootstrap.fail("seed", "must be >= 0");
-  c.bootstrap_seed = static_cast<unsigned long long>(seed);
-  bootstrap.read("confidence", c.bootstrap_confidence);
-  bootstrap.finish();
-
-  YamlMap report = root.child("report");
-  report.read("examples_per_regime", c.examples_per_regime);
-  report.read("cdf_max_points", c.cdf_max_points);
-  report.finish();
-
-  YamlMap warnings = root.child("warnings");
-  read_warning_config(warnings, c.warnings);
-
-  root.finish();
+  ConfigKeys keys;
+  declare_keys(keys, c);
+  // The seed is a 64-bit value in the report but a plain non-negative number in YAML.
+  keys.add_custom("bootstrap.seed", [&c](YamlMap& bootstrap, const std::string& key) {
+    int seed = static_cast<int>(c.bootstrap_seed);
+    bootstrap.read(key, seed);
+    if (seed < 0) bootstrap.fail(key, "must be >= 0");
+    c.bootstrap_seed = static_cast<unsigned long long>(seed);
+  });
+  keys.add_section("warnings", [&c](YamlMap& warnings) { read_warning_config(warnings, c.warnings); });
+  keys.read(root_node, name);
   c.validate(name);
   return c;
 }
@@ -57,26 +44,11 @@ EvalConfig from_node(const YAML::Node& root_node, const std::string& name) {
 }  // namespace
 
 void EvalConfig::validate(const std::string& where) const {
-  auto bad = [&](const std::string& key, const std::string& what) {
-    throw InputError(where + ": key '" + key + "' " + what);
-  };
-  if (!(regime.stationary_speed >= 0)) bad("regime.stationary_speed", "must be >= 0");
-  if (!(regime.min_heading_step >= 0)) bad("regime.min_heading_step", "must be >= 0");
-  if (!(regime.turn_threshold > 0)) bad("regime.turn_threshold", "must be positive");
-  if (!(regime.accel_threshold > 0)) bad("regime.accel_threshold", "must be positive");
-  if (top_k.empty()) bad("metrics.top_k", "must list at least one k");
-  for (int k : top_k) {
-    if (k < 1) bad("metrics.top_k", "entries must be >= 1");
-  }
-  if (!(miss_threshold > 0)) bad("metrics.miss_threshold", "must be positive");
-  if (!(baseline_tolerance >= 0)) bad("consistency.baseline_tolerance", "must be >= 0");
-  if (!(weight_sum_tolerance >= 0)) bad("consistency.weight_sum_tolerance", "must be >= 0");
-  if (bootstrap_resamples < 1) bad("bootstrap.resamples", "must be >= 1");
-  if (!(bootstrap_confidence > 0 && bootstrap_confidence < 1)) {
-    bad("bootstrap.confidence", "must be between 0 and 1 (exclusive)");
-  }
-  if (examples_per_regime < 0) bad("report.examples_per_regime", "must be >= 0");
-  if (cdf_max_points < 2) bad("report.cdf_max_points", "must be >= 2");
+  EvalConfig copy = *this;
+  ConfigKeys keys;
+  declare_keys(keys, copy);
+  keys.validate(where);
+  if (top_k.empty()) throw InputError(where + ": key 'metrics.top_k' must list at least one k");
   warnings.validate(where);
 }
 

@@ -2,8 +2,9 @@
 
 #include <utility>
 
+#include "formats/time_ms.hpp"
 #include "formats/windows_yaml.hpp"
-#include "predictor/config_reader.hpp"
+#include "predictor/config_keys.hpp"
 #include "predictor/errors.hpp"
 
 namespace trajfuse {
@@ -20,84 +21,56 @@ const std::vector<std::pair<const char*, std::string CsvColumns::*>>& column_fie
   return fields;
 }
 
-void read_nuscenes(YamlMap& m, NuScenesImportConfig& n) {
-  m.read("keyframe_period", n.keyframe_period);
-  YamlMap agents = m.child("agents");
-  agents.read("vehicle_category", n.vehicle_category);
-  agents.read("excluded_category_words", n.excluded_category_words);
-  agents.read("excluded_attributes", n.excluded_attributes);
-  agents.finish();
-  YamlMap ego = m.child("ego");
-  ego.read("channel", n.ego_channel);
-  ego.read("agent", n.ego_agent);
-  ego.read("length", n.ego_length);
-  ego.read("width", n.ego_width);
-  ego.finish();
-  YamlMap held = m.child("held_out");
-  held.read("fraction", n.held_out_fraction);
-  held.read("seed", n.held_out_seed);
-  held.finish();
-  m.finish();
-}
-
-void read_csv(YamlMap& m, CsvImportConfig& c) {
-  YamlMap cols = m.child("columns");
-  for (const auto& [key, member] : column_fields()) cols.read(key, c.columns.*member);
-  cols.finish();
-  m.read("time_unit", c.time_unit);
-  m.read("max_gap_periods", c.max_gap_periods);
-  m.read("types", c.types);
-  m.finish();
+// Every key of configs/import.yaml with the rule its value obeys; the rules
+// between keys follow in validate().
+void declare_keys(ConfigKeys& k, ImportConfig& c) {
+  NuScenesImportConfig& n = c.nuscenes;
+  k.add("nuscenes.keyframe_period", n.keyframe_period,
+        {rule([](double x) { return x > 0 && aligned_to_ms(x); },
+              "must be positive and a whole number of milliseconds")})
+      .add_required("nuscenes.agents.vehicle_category", n.vehicle_category)
+      .add("nuscenes.agents.excluded_category_words", n.excluded_category_words)
+      .add("nuscenes.agents.excluded_attributes", n.excluded_attributes)
+      .add_required("nuscenes.ego.channel", n.ego_channel)
+      .add_required("nuscenes.ego.agent", n.ego_agent)
+      .add("nuscenes.ego.length", n.ego_length, {positive()})
+      .add("nuscenes.ego.width", n.ego_width, {positive()})
+      .add("nuscenes.held_out.fraction", n.held_out_fraction, {half_open_unit()})
+      .add("nuscenes.held_out.seed", n.held_out_seed, {non_negative()});
+  for (const auto& [key, member] : column_fields()) k.add(std::string("csv.columns.") + key, c.csv.columns.*member);
+  k.add_choice("csv.time_unit", c.csv.time_unit, {"ms", "s"})
+      .add("csv.max_gap_periods", c.csv.max_gap_periods, {at_least(1)})
+      .add("csv.types", c.csv.types);
 }
 
 ImportConfig from_node(const YAML::Node& node, const std::string& name) {
   ImportConfig c;
-  YamlMap root(node, name, "");
-  YamlMap windows = root.child("windows");
-  read_window_config(windows, c.windows);
-  YamlMap nuscenes = root.child("nuscenes");
-  read_nuscenes(nuscenes, c.nuscenes);
-  YamlMap csv = root.child("csv");
-  read_csv(csv, c.csv);
-  root.finish();
+  ConfigKeys keys;
+  keys.add_section("windows", [&c](YamlMap& windows) { read_window_config(windows, c.windows); });
+  declare_keys(keys, c);
+  keys.read(node, name);
   c.validate(name);
   return c;
-}
-
-bool whole_ms(double seconds) {
-  const double ms = seconds * 1000.0;
-  return ms == static_cast<double>(static_cast<long long>(ms + (ms >= 0 ? 0.5 : -0.5)));
 }
 
 }  // namespace
 
 void ImportConfig::validate(const std::string& where) const {
   windows.validate(where);
-  auto bad = [&](const std::string& key, const std::string& what) {
-    throw InputError(where + ": key '" + key + "' " + what);
-  };
-  const NuScenesImportConfig& n = nuscenes;
-  if (!(n.keyframe_period > 0) || !whole_ms(n.keyframe_period)) {
-    bad("nuscenes.keyframe_period", "must be positive and a whole number of milliseconds");
-  }
-  if (n.vehicle_category.empty()) bad("nuscenes.agents.vehicle_category", "must not be empty");
-  if (n.ego_channel.empty()) bad("nuscenes.ego.channel", "must not be empty");
-  if (n.ego_agent.empty()) bad("nuscenes.ego.agent", "must not be empty");
-  if (!(n.ego_length > 0)) bad("nuscenes.ego.length", "must be positive");
-  if (!(n.ego_width > 0)) bad("nuscenes.ego.width", "must be positive");
-  if (!(n.held_out_fraction >= 0 && n.held_out_fraction < 1)) bad("nuscenes.held_out.fraction", "must be in [0, 1)");
-  if (n.held_out_seed < 0) bad("nuscenes.held_out.seed", "must be >= 0");
-  const CsvImportConfig& c = csv;
-  for (const char* required : {"agent", "time", "x", "y"}) {
-    for (const auto& [key, member] : column_fields()) {
-      if (std::string(key) == required && (c.columns.*member).empty()) {
-        bad(std::string("csv.columns.") + key, "must name a column");
-      }
+  ImportConfig copy = *this;
+  ConfigKeys keys;
+  declare_keys(keys, copy);
+  keys.validate(where);
+  const CsvColumns& cols = csv.columns;
+  for (const auto& [key, member] : column_fields()) {
+    const std::string k = key;
+    if ((k == "agent" || k == "time" || k == "x" || k == "y") && (cols.*member).empty()) {
+      throw InputError(where + ": key 'csv.columns." + k + "' must name a column");
     }
   }
-  if (c.columns.vx.empty() != c.columns.vy.empty()) bad("csv.columns.vx", "and csv.columns.vy go together");
-  if (c.time_unit != "ms" && c.time_unit != "s") bad("csv.time_unit", "must be 'ms' or 's'");
-  if (!(c.max_gap_periods >= 1)) bad("csv.max_gap_periods", "must be >= 1");
+  if (cols.vx.empty() != cols.vy.empty()) {
+    throw InputError(where + ": key 'csv.columns.vx' and csv.columns.vy go together");
+  }
 }
 
 ImportConfig load_import_config(const std::string& path) { return from_node(load_yaml_file(path), path); }

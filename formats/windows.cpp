@@ -1,4 +1,5 @@
 #include "formats/windows.hpp"
+#include "formats/time_ms.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,13 +30,6 @@ std::uint64_t splitmix64(std::uint64_t x) {
 double unit_uniform(std::uint64_t key, std::uint64_t counter) {
   const std::uint64_t bits = splitmix64(key ^ splitmix64(counter)) >> 11;
   return (static_cast<double>(bits) + 0.5) * 0x1.0p-53;
-}
-
-std::int64_t to_ms(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1000.0)); }
-
-bool aligned_to_ms(double seconds) {
-  const double ms = seconds * 1000.0;
-  return std::isfinite(ms) && std::abs(ms - std::round(ms)) <= 1e-6;
 }
 
 // Index of the point of `track` at exactly `t_ms`, or -1.

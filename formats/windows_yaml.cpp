@@ -1,22 +1,24 @@
 #include "formats/windows_yaml.hpp"
 
+#include "predictor/config_keys.hpp"
+
 namespace trajfuse {
 
 void read_window_config(YamlMap& m, WindowConfig& w) {
-  m.read("dt", w.dt);
-  m.read("history", w.history);
-  m.read("horizon", w.horizon);
-  m.read("stride", w.stride);
-  YamlMap nb = m.child("neighbors");
-  nb.read("radius", w.neighbor_radius);
-  nb.read("history", w.neighbor_history);
-  nb.finish();
-  YamlMap r = m.child("regime");
-  r.read("stationary_speed", w.regime.stationary_speed);
-  r.read("min_heading_step", w.regime.min_heading_step);
-  r.read("turn_threshold", w.regime.turn_threshold);
-  r.read("accel_threshold", w.regime.accel_threshold);
-  r.finish();
+  // The rules of these keys depend on each other and on the perception block:
+  // WindowConfig::validate checks them once the whole config is read.
+  ConfigKeys keys;
+  keys.add("dt", w.dt)
+      .add("history", w.history)
+      .add("horizon", w.horizon)
+      .add("stride", w.stride)
+      .add("neighbors.radius", w.neighbor_radius)
+      .add("neighbors.history", w.neighbor_history)
+      .add("regime.stationary_speed", w.regime.stationary_speed)
+      .add("regime.min_heading_step", w.regime.min_heading_step)
+      .add("regime.turn_threshold", w.regime.turn_threshold)
+      .add("regime.accel_threshold", w.regime.accel_threshold);
+  keys.read_into(m);
   m.finish();
 }
 

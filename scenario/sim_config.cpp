@@ -1,43 +1,33 @@
 #include "scenario/sim_config.hpp"
 
-#include <cmath>
-
+#include "formats/time_ms.hpp"
 #include "formats/windows_yaml.hpp"
-#include "predictor/config_reader.hpp"
+#include "predictor/config_keys.hpp"
 #include "predictor/errors.hpp"
 
 namespace trajfuse::sim {
 
 namespace {
 
-bool whole_ms(double seconds) {
-  const double ms = seconds * 1000.0;
-  return std::abs(ms - std::round(ms)) <= 1e-6;
+// Every key of configs/sim.yaml with the rule its value obeys; the rules
+// between keys (periods that divide each other) follow in validate().
+void declare_keys(ConfigKeys& k, SimConfig& c) {
+  const ValueRule ms_period =
+      rule([](double x) { return x > 0 && aligned_to_ms(x); }, "must be positive and a whole number of milliseconds");
+  k.add("sumo.step_length", c.step_length, {ms_period})
+      .add("sumo.home", c.sumo_home)
+      .add("sumo.lane_change_duration", c.lane_change_duration, {non_negative()})
+      .add("recording.period", c.record_period, {ms_period})
+      .add("map.range", c.map.range, {non_negative()})
+      .add("map.point_spacing", c.map.point_spacing, {positive()});
 }
 
 SimConfig from_node(const YAML::Node& node, const std::string& name) {
   SimConfig c;
-  YamlMap root(node, name, "");
-
-  YamlMap sumo = root.child("sumo");
-  sumo.read("step_length", c.step_length);
-  sumo.read("home", c.sumo_home);
-  sumo.read("lane_change_duration", c.lane_change_duration);
-  sumo.finish();
-
-  YamlMap rec = root.child("recording");
-  rec.read("period", c.record_period);
-  rec.finish();
-
-  YamlMap win = root.child("windows");
-  read_window_config(win, c.windows);
-
-  YamlMap map = root.child("map");
-  map.read("range", c.map.range);
-  map.read("point_spacing", c.map.point_spacing);
-  map.finish();
-
-  root.finish();
+  ConfigKeys keys;
+  declare_keys(keys, c);
+  keys.add_section("windows", [&c](YamlMap& win) { read_window_config(win, c.windows); });
+  keys.read(node, name);
   c.validate(name);
   return c;
 }
@@ -45,26 +35,19 @@ SimConfig from_node(const YAML::Node& node, const std::string& name) {
 }  // namespace
 
 void SimConfig::validate(const std::string& where) const {
+  SimConfig copy = *this;
+  ConfigKeys keys;
+  declare_keys(keys, copy);
+  keys.validate(where);
   auto bad = [&](const std::string& key, const std::string& what) {
     throw InputError(where + ": key '" + key + "' " + what);
   };
-  if (!(step_length > 0) || !whole_ms(step_length)) {
-    bad("sumo.step_length", "must be positive and a whole number of milliseconds");
-  }
-  if (!(record_period > 0) || !whole_ms(record_period)) {
-    bad("recording.period", "must be positive and a whole number of milliseconds");
-  }
-  if (!(lane_change_duration >= 0)) bad("sumo.lane_change_duration", "must be >= 0");
-  const auto step_ms = std::llround(step_length * 1000.0);
-  const auto period_ms = std::llround(record_period * 1000.0);
+  const auto step_ms = to_ms(step_length);
+  const auto period_ms = to_ms(record_period);
   if (period_ms % step_ms != 0) bad("recording.period", "must be a whole number of SUMO steps");
   windows.validate(where);
-  const auto dt_ms = std::llround(windows.dt * 1000.0);
-  const auto stride_ms = std::llround(windows.stride * 1000.0);
-  if (dt_ms % period_ms != 0) bad("windows.dt", "must be a whole number of recording periods");
-  if (stride_ms % period_ms != 0) bad("windows.stride", "must be a whole number of recording periods");
-  if (!(map.range >= 0)) bad("map.range", "must be >= 0");
-  if (!(map.point_spacing > 0)) bad("map.point_spacing", "must be positive");
+  if (to_ms(windows.dt) % period_ms != 0) bad("windows.dt", "must be a whole number of recording periods");
+  if (to_ms(windows.stride) % period_ms != 0) bad("windows.stride", "must be a whole number of recording periods");
 }
 
 SimConfig load_sim_config(const std::string& path) { return from_node(load_yaml_file(path), path); }

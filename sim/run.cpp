@@ -10,6 +10,7 @@
 #include <set>
 
 #include "common/cpu_time.hpp"
+#include "formats/time_ms.hpp"
 #include "predictor/errors.hpp"
 #include "sim/ego_speed_profile.hpp"
 #include "sim/lane_graph_sumo.hpp"
@@ -22,8 +23,6 @@ namespace trajfuse::sim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::int64_t ms(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1000.0)); }
 
 std::string num(double v) {
   char buf[48];
@@ -42,7 +41,7 @@ std::string join(const std::vector<std::string>& v) {
 EgoInserter::EgoInserter(const Scenario& s, const SumoInputs& in) {
   if (!s.ego || !s.ego->depart) return;
   id_ = s.ego->id;
-  depart_ms_ = ms(*s.ego->depart);
+  depart_ms_ = to_ms(*s.ego->depart);
   route_ = s.ego->route.empty() ? in.main_route : s.ego->route;
   type_ = !s.ego->type.empty() ? s.ego->type : (!in.car_type.empty() ? in.car_type : "DEFAULT_VEHTYPE");
 }
@@ -103,8 +102,8 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
 
   SumoSession session(s.name, options.seed, opts, options.log_path);
   r.sumo_version = SumoSession::version().second;
-  const std::int64_t step_ms = ms(session.step_length());
-  const std::int64_t period_ms = ms(config.record_period);
+  const std::int64_t step_ms = to_ms(session.step_length());
+  const std::int64_t period_ms = to_ms(config.record_period);
   if (step_ms <= 0 || period_ms % step_ms != 0) {
     throw InputError("scenario '" + s.name + "': the recording period (" + num(config.record_period) +
                      " s) is not a whole number of SUMO steps (" + num(session.step_length()) + " s)");
@@ -112,11 +111,11 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   r.lanes = LaneGraph(read_sumo_lanes(session), config.map);
 
   r.begin_ms = session.time_ms();
-  r.record_start_ms = r.begin_ms + ms(s.warmup);
-  std::int64_t end_ms = r.record_start_ms + ms(s.duration);
+  r.record_start_ms = r.begin_ms + to_ms(s.warmup);
+  std::int64_t end_ms = r.record_start_ms + to_ms(s.duration);
   // An existing scenario's own end time (its .sumocfg "end") is respected.
   const double own_end = session.call("", "reading the end time", [] { return libsumo::Simulation::getEndTime(); });
-  if (own_end > 0) end_ms = std::min(end_ms, ms(own_end));
+  if (own_end > 0) end_ms = std::min(end_ms, to_ms(own_end));
   Recorder recorder("sumo", s.name + "/" + std::to_string(options.seed), period_ms);
   StressorEngine stressors(s.stressors, options.seed, s.family == Family::kSumo);
   if (s.ego) stressors.exclude(s.ego->id);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "formats/time_ms.hpp"
+
 namespace trajfuse::sim {
 
 namespace {
@@ -16,8 +18,6 @@ constexpr const char* kKindNames[] = {"hard_braking", "acceleration_bursts", "cu
                                       "right_of_way_violations"};
 // Random vehicles tried per event before giving up on it for this step.
 constexpr int kPicksPerEvent = 8;
-
-std::int64_t ms(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1000.0)); }
 
 bool internal_lane(const std::string& lane) { return !lane.empty() && lane.front() == ':'; }
 
@@ -66,7 +66,7 @@ bool StressorEngine::try_start(const SumoSession& session, Kind kind, const std:
         const auto& p = st_.hard_braking;
         if (v < p.min_speed) return false;
         e.rate = rng_.uniform(p.decel.lo, p.decel.hi);
-        e.end_ms = t_ms + ms(rng_.uniform(p.duration.lo, p.duration.hi));
+        e.end_ms = t_ms + to_ms(rng_.uniform(p.duration.lo, p.duration.hi));
         e.saved_mode = Vehicle::getSpeedMode(id);
         Vehicle::setSpeedMode(id, kSpeedModeNoDecelLimit);
         break;
@@ -76,7 +76,7 @@ bool StressorEngine::try_start(const SumoSession& session, Kind kind, const std:
         const auto leader = Vehicle::getLeader(id, p.min_gap_ahead);
         if (!leader.first.empty() && leader.second < p.min_gap_ahead) return false;
         e.rate = rng_.uniform(p.accel.lo, p.accel.hi);
-        e.end_ms = t_ms + ms(rng_.uniform(p.duration.lo, p.duration.hi));
+        e.end_ms = t_ms + to_ms(rng_.uniform(p.duration.lo, p.duration.hi));
         e.saved_mode = Vehicle::getSpeedMode(id);
         Vehicle::setSpeedMode(id, kSpeedModeNoAccelLimit);
         break;
@@ -99,7 +99,7 @@ bool StressorEngine::try_start(const SumoSession& session, Kind kind, const std:
           if (target >= 0) break;
         }
         if (target < 0) return false;
-        e.end_ms = t_ms + ms(p.duration);
+        e.end_ms = t_ms + to_ms(p.duration);
         e.saved_mode = Vehicle::getLaneChangeMode(id);
         Vehicle::setLaneChangeMode(id, kLaneChangeModeCutIn);
         Vehicle::changeLane(id, target, p.duration);
@@ -110,7 +110,7 @@ bool StressorEngine::try_start(const SumoSession& session, Kind kind, const std:
         if (internal_lane(lane) || v < 1.0) return false;
         if (libsumo::Lane::getLinks(lane).empty()) return false;  // no junction ahead
         if (libsumo::Lane::getLength(lane) - Vehicle::getLanePosition(id) > p.approach_distance) return false;
-        e.end_ms = t_ms + ms(p.duration);
+        e.end_ms = t_ms + to_ms(p.duration);
         e.saved_mode = Vehicle::getSpeedMode(id);
         Vehicle::setSpeedMode(id, kSpeedModeIgnoreRightOfWay);
         break;
@@ -156,7 +156,7 @@ void StressorEngine::finish(const SumoSession& session, const Event& e) {
 }
 
 void StressorEngine::on_step(const SumoSession& session, std::int64_t t_ms, std::size_t vehicles_on_road) {
-  const std::int64_t step_ms = ms(session.step_length());
+  const std::int64_t step_ms = to_ms(session.step_length());
   for (std::size_t i = 0; i < active_.size();) {
     Event& e = active_[i];
     if (t_ms >= e.end_ms) {
@@ -332,11 +332,11 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
 
 void EgoEventEngine::on_step(const SumoSession& session, std::int64_t t_ms, std::int64_t ego_depart_ms,
                              bool ego_present) {
-  const std::int64_t step_ms = ms(session.step_length());
+  const std::int64_t step_ms = to_ms(session.step_length());
   for (State& e : events_) {
     if (e.phase == Phase::done) continue;
     if (e.phase == Phase::waiting) {
-      if (!ego_present || ego_depart_ms < 0 || t_ms < ego_depart_ms + ms(e.event.at)) continue;
+      if (!ego_present || ego_depart_ms < 0 || t_ms < ego_depart_ms + to_ms(e.event.at)) continue;
     }
     if (e.event.kind == "cut_in") {
       step_cut_in(session, e, t_ms, step_ms);
@@ -413,7 +413,7 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
         return;
       }
       case Phase::cutting: {
-        if (ev.brake_decel > 0 && t_ms >= e.phase_ms + ms(ev.brake_delay)) {
+        if (ev.brake_decel > 0 && t_ms >= e.phase_ms + to_ms(ev.brake_delay)) {
           e.speed = Vehicle::getSpeed(e.id);
           Vehicle::setSpeedMode(e.id, kSpeedModeNoDecelLimit);
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
@@ -423,7 +423,7 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
           Vehicle::setSpeed(e.id, std::max(0.0, e.speed - first * static_cast<double>(step_ms) / 1000.0));
           return;
         }
-        if (ev.brake_decel <= 0 && t_ms >= e.phase_ms + ms(ev.lane_change_duration + ev.brake_duration)) {
+        if (ev.brake_decel <= 0 && t_ms >= e.phase_ms + to_ms(ev.lane_change_duration + ev.brake_duration)) {
           release(session, e);
           return;
         }
@@ -433,7 +433,7 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
       case Phase::braking: {
         const bool two_stage = ev.pre_brake_decel > 0.0;
         const double pre = two_stage ? ev.pre_brake_duration : 0.0;
-        if (t_ms >= e.phase_ms + ms(pre + ev.brake_duration)) {
+        if (t_ms >= e.phase_ms + to_ms(pre + ev.brake_duration)) {
           release(session, e);
           return;
         }
