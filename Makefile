@@ -5,12 +5,13 @@
 #               sanitizer build's unit tests and 10 s of every fuzz target
 BUILD ?= build
 JOBS ?= 2
-CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+# Unity build (tests/README.md): a few large translation units, each heavy
+# header parsed once per batch; precompiled headers then buy nothing.
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16 -DTRAJFUSE_PCH=OFF
 
 # The sanitizer build (tests/fuzz/README.md): clang, no SUMO, every library
 # instrumented for ASan, UBSan and libFuzzer's coverage, the libraries
-# unity-built (a few large translation units) to keep it short, the tests not
-# (tests/CMakeLists.txt says why). It holds the fuzz targets and the
+# unity-built as the main build is. It holds the fuzz targets and the
 # unit tests that need no SUMO (test_predictor, test_eval, the CLI they run).
 SAN_BUILD ?= build-san
 FUZZ_TIME ?= 600

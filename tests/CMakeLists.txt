@@ -16,10 +16,9 @@ function(trajfuse_test_suite name)
     return()
   endif()
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.cpp)
-  # Never unity-built (the sanitizer build, Makefile, unity-builds the libraries):
-  # test files define file-local helpers and constants of the same names
-  # (kDt, config(), ...), and any new test file would shift the batches.
-  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
+  # Unity-built like everything else when CMAKE_UNITY_BUILD is on (the Makefile's
+  # builds): a test file's file-local helpers share a translation unit with
+  # other test files, so they need names of their own (tests/README.md).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   trajfuse_precompile(${name} <gtest/gtest.h>)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
@@ -33,6 +32,11 @@ function(trajfuse_test_suite name)
 endfunction()
 
 trajfuse_test_suite(test_predictor DIRS predictor LIBS trajfuse_predictor)
+# These two replace the global allocation functions (operator new / malloc) to
+# count allocations; inside a batch GCC would inline the replacements into
+# other files' code and warn on new/free pairs that are in fact matched.
+set_source_files_properties(predictor/test_allocation_free.cpp predictor/test_fusion_allocation.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # hostile/: the real CLI on spoiled files (issue 17), each case under `timeout 20`.
 trajfuse_test_suite(test_eval DIRS common formats eval apps hostile LIBS trajfuse_eval)
 if(TRAJFUSE_WITH_SUMO)

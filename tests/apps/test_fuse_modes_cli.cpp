@@ -17,7 +17,7 @@
 namespace trajfuse {
 namespace {
 
-std::vector<nlohmann::json> read_jsonl(const std::string& path) {
+std::vector<nlohmann::json> read_jsonl_records(const std::string& path) {
   std::istringstream in(test::read_file(path));
   std::vector<nlohmann::json> out;
   for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
@@ -66,7 +66,7 @@ TEST(FuseAllModes, TopOneFieldsAreUnchangedAndEveryModeIsWrittenWithTheBaselineP
   ASSERT_EQ(f.fuse(f.dir.file("top1.jsonl")).exit_code, 0);
   const auto r = f.fuse(f.dir.file("all.jsonl"), "--all-modes");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto top1 = read_jsonl(f.dir.file("top1.jsonl")), all = read_jsonl(f.dir.file("all.jsonl"));
+  const auto top1 = read_jsonl_records(f.dir.file("top1.jsonl")), all = read_jsonl_records(f.dir.file("all.jsonl"));
   ASSERT_EQ(top1.size(), 50u);
   ASSERT_EQ(all.size(), 50u);
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -94,7 +94,7 @@ TEST(FuseAllModes, EvaluateReportsTheFusedModesMinAdeMinFdeAndMissRate) {
   // By hand from the file: modes by probability 1, 2, 0; k = 1 is the top
   // mode alone, k = 5 all three; a miss: every one of those modes has a
   // point more than 2 m from the truth.
-  const auto recs = read_jsonl(f.dir.file("all.jsonl"));
+  const auto recs = read_jsonl_records(f.dir.file("all.jsonl"));
   const std::vector<std::vector<int>> order = {{1}, {1, 2, 0}};
   for (std::size_t j = 0; j < 2; ++j) {
     double ade_sum = 0, fde_sum = 0, misses = 0;
@@ -136,7 +136,7 @@ TEST(FuseAllModes, EvaluateReportsTheFusedModesMinAdeMinFdeAndMissRate) {
 TEST(FuseAllModes, FusedModesFromAnotherBaselineOrHalfTheFileAreExitTwoNamingTheLine) {
   Files f;
   ASSERT_EQ(f.fuse(f.dir.file("all.jsonl"), "--all-modes").exit_code, 0);
-  const auto recs = read_jsonl(f.dir.file("all.jsonl"));
+  const auto recs = read_jsonl_records(f.dir.file("all.jsonl"));
   auto evaluate = [&](const std::vector<nlohmann::json>& records) {
     std::string text;
     for (const auto& j : records) text += j.dump() + "\n";

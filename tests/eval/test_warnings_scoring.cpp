@@ -14,7 +14,7 @@
 namespace trajfuse {
 namespace {
 
-constexpr double kDt = 0.5;
+constexpr double kScoringDt = 0.5;
 
 // warn_ttc 2.0 s: predicted steps 1..4 warn, 5 and 6 do not.
 WarningConfig config() {
@@ -58,7 +58,7 @@ std::vector<WarningTick> hand_ticks() {
 }
 
 TEST(WarningScoring, TickCountsOfTheHandWrittenList) {
-  const WarningMetrics m = score_warnings(hand_ticks(), config(), kDt, 0.25);
+  const WarningMetrics m = score_warnings(hand_ticks(), config(), kScoringDt, 0.25);
   EXPECT_EQ(m.ticks, 17u);
   EXPECT_EQ(m.tp, 4u);
   EXPECT_EQ(m.fp, 4u);
@@ -71,7 +71,7 @@ TEST(WarningScoring, TickCountsOfTheHandWrittenList) {
 }
 
 TEST(WarningScoring, EventsCaughtAndLeadTimes) {
-  const WarningMetrics m = score_warnings(hand_ticks(), config(), kDt, 0.25);
+  const WarningMetrics m = score_warnings(hand_ticks(), config(), kScoringDt, 0.25);
   ASSERT_EQ(m.events, 5u);
   EXPECT_EQ(m.caught, 2u);
   EXPECT_DOUBLE_EQ(m.event_recall, 0.4);
@@ -112,14 +112,14 @@ TEST(WarningScoring, EventsCaughtAndLeadTimes) {
 
 TEST(WarningScoring, FalseWarningsPerHourArithmetic) {
   // 4 FP ticks over 0.25 ego hours = 16 an hour; 2 false episodes = 8 an hour.
-  const WarningMetrics m = score_warnings(hand_ticks(), config(), kDt, 0.25);
+  const WarningMetrics m = score_warnings(hand_ticks(), config(), kScoringDt, 0.25);
   EXPECT_EQ(m.false_warning_episodes, 2u);
   EXPECT_DOUBLE_EQ(m.false_warnings_per_hour, 16.0);
   EXPECT_DOUBLE_EQ(m.false_warning_episodes_per_hour, 8.0);
   // 36 false ticks (one pair, all consecutive) over 2 hours: 18 an hour, one episode.
   std::vector<WarningTick> t;
   for (int i = 0; i < 36; ++i) t.push_back({"E", "X", 0.5 * i, 1, 0});
-  const WarningMetrics f = score_warnings(t, WarningConfig{}, kDt, 2.0);
+  const WarningMetrics f = score_warnings(t, WarningConfig{}, kScoringDt, 2.0);
   EXPECT_EQ(f.fp, 36u);
   EXPECT_DOUBLE_EQ(f.false_warnings_per_hour, 18.0);
   EXPECT_EQ(f.false_warning_episodes, 1u);
@@ -130,14 +130,14 @@ TEST(WarningScoring, FalseWarningsPerHourArithmetic) {
 TEST(WarningScoring, WarnTtcIsInclusive) {
   // Step 6 at dt 0.5 is exactly 3.0 s: a warning under the default warn_ttc.
   const std::vector<WarningTick> t = {{"E", "X", 0.0, 6, 6}};
-  const WarningMetrics m = score_warnings(t, WarningConfig{}, kDt, 1.0);
+  const WarningMetrics m = score_warnings(t, WarningConfig{}, kScoringDt, 1.0);
   EXPECT_EQ(m.tp, 1u);
   EXPECT_EQ(m.caught, 1u);
   EXPECT_DOUBLE_EQ(m.lead_times.at(0), 3.0);
 }
 
 TEST(WarningScoring, EmptyInputHasUndefinedRatesAsJsonNull) {
-  const WarningMetrics m = score_warnings({}, WarningConfig{}, kDt, 0.0);
+  const WarningMetrics m = score_warnings({}, WarningConfig{}, kScoringDt, 0.0);
   EXPECT_EQ(m.ticks, 0u);
   EXPECT_TRUE(std::isnan(m.precision));
   EXPECT_TRUE(std::isnan(m.false_warnings_per_hour));
@@ -148,7 +148,7 @@ TEST(WarningScoring, EmptyInputHasUndefinedRatesAsJsonNull) {
 }
 
 TEST(WarningScoring, JsonCarriesTheCounts) {
-  const auto j = warning_metrics_to_json(score_warnings(hand_ticks(), config(), kDt, 0.25));
+  const auto j = warning_metrics_to_json(score_warnings(hand_ticks(), config(), kScoringDt, 0.25));
   EXPECT_EQ(j["tp"], 4);
   EXPECT_EQ(j["events"], 5);
   EXPECT_EQ(j["caught"], 2);
@@ -158,18 +158,18 @@ TEST(WarningScoring, JsonCarriesTheCounts) {
 
 TEST(WarningScoring, DuplicateTickAndBadSpacingAreErrors) {
   const std::vector<WarningTick> dup = {{"E", "X", 1.0, 0, 0}, {"E", "X", 1.0, 1, 0}};
-  EXPECT_THROW(score_warnings(dup, WarningConfig{}, kDt, 1.0), InputError);
+  EXPECT_THROW(score_warnings(dup, WarningConfig{}, kScoringDt, 1.0), InputError);
   EXPECT_THROW(score_warnings({}, WarningConfig{}, 0.0, 1.0), InputError);
-  EXPECT_THROW(score_warnings({}, WarningConfig{}, kDt, -1.0), InputError);
+  EXPECT_THROW(score_warnings({}, WarningConfig{}, kScoringDt, -1.0), InputError);
 }
 
 TEST(WarningScoring, MergingPartsEqualsScoringTheirUnion) {
   const auto all = hand_ticks();
   std::vector<WarningTick> e, f;
   for (const auto& t : all) (t.ego == "E" ? e : f).push_back(t);
-  const WarningMetrics parts[] = {score_warnings(e, config(), kDt, 0.2), score_warnings(f, config(), kDt, 0.05)};
+  const WarningMetrics parts[] = {score_warnings(e, config(), kScoringDt, 0.2), score_warnings(f, config(), kScoringDt, 0.05)};
   const WarningMetrics merged = merge_warning_metrics(parts, config());
-  const WarningMetrics whole = score_warnings(all, config(), kDt, 0.25);
+  const WarningMetrics whole = score_warnings(all, config(), kScoringDt, 0.25);
   EXPECT_EQ(merged.tp, whole.tp);
   EXPECT_EQ(merged.fn, whole.fn);
   EXPECT_EQ(merged.events, whole.events);

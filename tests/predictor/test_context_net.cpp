@@ -171,7 +171,7 @@ Neighbor vehicle(const std::string& id, Point2 now, double heading, double step,
   return nb;
 }
 
-std::vector<double> encode(const Sample& s, const ContextEncoderConfig& c) {
+std::vector<double> encoded(const Sample& s, const ContextEncoderConfig& c) {
   std::vector<double> out(static_cast<std::size_t>(c.length()));
   encode_context(s, c, agent_frame(s, c.min_heading_step), out);
   return out;
@@ -187,7 +187,7 @@ TEST(ContextEncoder, LeaderSlotHoldsGapClosingSpeedAndItsAcceleration) {
   Sample s = cruising_target();
   // 20 m ahead in the own lane, 6 m/s after 7 m/s (braking at -2 m/s^2).
   s.neighbors.push_back(vehicle("lead", Point2(70.0, 0.4), 0.0, 3.0, 3.5));
-  const auto f = encode(s, c);
+  const auto f = encoded(s, c);
   const auto lead = slot(f, c, 0);
   const double gap = 20.0 - 0.5 * (4.5 + 5.0);  // bumper to bumper
   EXPECT_DOUBLE_EQ(lead[0], 1.0);
@@ -215,7 +215,7 @@ TEST(ContextEncoder, SlotsSortFollowerSidesAndIgnoreOncomingTraffic) {
   s.neighbors.push_back(vehicle("left", Point2(55.0, 3.2), 0.0, 5.0, 5.0));
   s.neighbors.push_back(vehicle("right", Point2(62.0, -3.4), 0.0, 5.0, 5.0));
   s.neighbors.push_back(vehicle("beside_behind", Point2(45.0, 3.2), 0.0, 5.0, 5.0));  // left, but behind: no slot
-  const auto f = encode(s, c);
+  const auto f = encoded(s, c);
   EXPECT_NEAR(slot(f, c, 0)[1], 30.0 - 4.75, 1e-12);   // the nearer leader, not the oncoming car
   const auto follow = slot(f, c, 1);
   EXPECT_NEAR(follow[1], 10.0 - 4.75, 1e-12);
@@ -230,17 +230,17 @@ TEST(ContextEncoder, AbsentNeighboursAreMaskedToZero) {
   ContextEncoderConfig c;
   c.max_neighbors = 6;  // the optional nearest-neighbour block too
   Sample s = cruising_target();
-  const auto alone = encode(s, c);
+  const auto alone = encoded(s, c);
   for (int i = c.neighbors_offset(); i < c.lanes_offset(); ++i) EXPECT_EQ(alone[i], 0.0) << i;
   // With traffic present but the switch off, the neighbour and interaction blocks stay zero.
   s.neighbors.push_back(vehicle("lead", Point2(70.0, 0.0), 0.0, 3.0, 3.5));
   s.neighbors.push_back(vehicle("left", Point2(55.0, 3.2), 0.0, 5.0, 5.0));
   c.use_neighbors = false;
-  const auto off = encode(s, c);
+  const auto off = encoded(s, c);
   EXPECT_EQ(off, alone);
   c.use_neighbors = true;
   c.use_interactions = false;
-  const auto no_slots = encode(s, c);
+  const auto no_slots = encoded(s, c);
   for (int i = c.interactions_offset(); i < c.lanes_offset(); ++i) EXPECT_EQ(no_slots[i], 0.0) << i;
   EXPECT_EQ(no_slots[c.neighbors_offset() + 7], 1.0);  // the nearest-neighbour block still sees them
 }
@@ -251,12 +251,12 @@ TEST(ContextEncoder, AtRestFlagAndAccelerationOfTheTarget) {
   parked.id = "parked";
   for (int k = 0; k < 8; ++k) parked.history.push_back(Point2(3.0, 4.0 + 0.01 * k));
   parked.heading = 1.0;
-  EXPECT_EQ(encode(parked, c)[18], 1.0);
+  EXPECT_EQ(encoded(parked, c)[18], 1.0);
   // Braking: steps of 4 m then 3 m: speed 6 m/s, acceleration (6 - 8) / 0.5.
   Sample braking = cruising_target();
   braking.history[6] = braking.history[5] + Point2(4.0, 0.0);
   braking.history[7] = braking.history[6] + Point2(3.0, 0.0);
-  const auto f = encode(braking, c);
+  const auto f = encoded(braking, c);
   EXPECT_NEAR(f[16], 6.0, 1e-12);
   EXPECT_NEAR(f[17], -4.0, 1e-12);
   EXPECT_EQ(f[18], 0.0);
@@ -292,7 +292,7 @@ TEST(ContextEncoder, WholeSceneRotatedAndMovedEncodesTheSame) {
   }
   for (auto& p : m.map[0].points) p = move(p);
   for (auto& p : *m.ego_future) p = move(p);
-  const auto f = encode(s, c), g = encode(m, c);
+  const auto f = encoded(s, c), g = encoded(m, c);
   ASSERT_EQ(f.size(), g.size());
   for (std::size_t i = 0; i < f.size(); ++i) EXPECT_NEAR(f[i], g[i], 1e-9) << "feature " << i;
   EXPECT_EQ(slot(f, c, 0)[0], 1.0);  // the scene does exercise the slots

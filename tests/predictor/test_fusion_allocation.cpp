@@ -27,21 +27,21 @@ void* __libc_realloc(void* p, std::size_t size);
 }
 
 namespace {
-thread_local bool g_counting = false;
-thread_local long g_allocations = 0;
+thread_local bool g_malloc_counting = false;
+thread_local long g_malloc_calls = 0;
 }  // namespace
 
 extern "C" {
 void* malloc(std::size_t size) {
-  if (g_counting) ++g_allocations;
+  if (g_malloc_counting) ++g_malloc_calls;
   return __libc_malloc(size);
 }
 void* calloc(std::size_t n, std::size_t size) {
-  if (g_counting) ++g_allocations;
+  if (g_malloc_counting) ++g_malloc_calls;
   return __libc_calloc(n, size);
 }
 void* realloc(void* p, std::size_t size) {
-  if (g_counting) ++g_allocations;
+  if (g_malloc_counting) ++g_malloc_calls;
   return __libc_realloc(p, size);
 }
 }
@@ -53,11 +53,11 @@ namespace {
 #if !defined(TRAJFUSE_UNDER_ASAN)
 struct CountAllocations {
   CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
+    g_malloc_calls = 0;
+    g_malloc_counting = true;
   }
-  ~CountAllocations() { g_counting = false; }
-  long count() const { return g_allocations; }
+  ~CountAllocations() { g_malloc_counting = false; }
+  long count() const { return g_malloc_calls; }
 };
 
 TEST(FusionAllocation, CounterSeesAHeapAllocation) {

@@ -49,20 +49,20 @@ bool inside_hull(const std::vector<Point2>& hull, const Point2& q, double tol) {
   return true;
 }
 
-struct Fixture {
+struct PipelineFixture {
   FusionModel model = test::small_trained_model();
   test::SyntheticSet set = test::make_synthetic_set("p", 60, 33);
 };
 
-const Fixture& fixture() {
-  static const Fixture f;
+const PipelineFixture& pipeline_fixture() {
+  static const PipelineFixture f;
   return f;
 }
 
 TEST(FusionPipeline, WeightsArePositiveAndSumToOne) {
-  FusionPipeline pipeline(fixture().model);
-  for (std::size_t i = 0; i < fixture().set.samples.size(); ++i) {
-    const FusionResult r = pipeline.fuse(fixture().set.samples[i].history, fixture().set.baselines[i].most_probable());
+  FusionPipeline pipeline(pipeline_fixture().model);
+  for (std::size_t i = 0; i < pipeline_fixture().set.samples.size(); ++i) {
+    const FusionResult r = pipeline.fuse(pipeline_fixture().set.samples[i].history, pipeline_fixture().set.baselines[i].most_probable());
     double sum = 0;
     for (double w : r.weights) {
       EXPECT_GT(w, 0.0);
@@ -73,9 +73,9 @@ TEST(FusionPipeline, WeightsArePositiveAndSumToOne) {
 }
 
 TEST(FusionPipeline, FusedPointLiesInTheCandidatesConvexHullAtEveryStep) {
-  FusionPipeline pipeline(fixture().model);
-  for (std::size_t i = 0; i < fixture().set.samples.size(); ++i) {
-    const FusionResult r = pipeline.fuse(fixture().set.samples[i].history, fixture().set.baselines[i].most_probable());
+  FusionPipeline pipeline(pipeline_fixture().model);
+  for (std::size_t i = 0; i < pipeline_fixture().set.samples.size(); ++i) {
+    const FusionResult r = pipeline.fuse(pipeline_fixture().set.samples[i].history, pipeline_fixture().set.baselines[i].most_probable());
     const FusionInputs& in = pipeline.last_inputs();
     for (int t = 0; t < 6; ++t) {
       std::vector<Point2> points;
@@ -87,9 +87,9 @@ TEST(FusionPipeline, FusedPointLiesInTheCandidatesConvexHullAtEveryStep) {
 }
 
 TEST(FusionPipeline, BaselineInTheInputsIsTheGivenC0AndCandidatesAreTheEkfOnes) {
-  FusionPipeline pipeline(fixture().model);
-  const Sample& s = fixture().set.samples[3];
-  const Trajectory& c0 = fixture().set.baselines[3].most_probable();
+  FusionPipeline pipeline(pipeline_fixture().model);
+  const Sample& s = pipeline_fixture().set.samples[3];
+  const Trajectory& c0 = pipeline_fixture().set.baselines[3].most_probable();
   pipeline.fuse(s.history, c0);
   EXPECT_EQ(pipeline.last_inputs().world[0], c0);
   const CandidateSet ekf = CandidateGenerator(PredictorConfig{}).generate(s.history);
@@ -97,13 +97,13 @@ TEST(FusionPipeline, BaselineInTheInputsIsTheGivenC0AndCandidatesAreTheEkfOnes) 
 }
 
 TEST(FusionPipeline, BatchFormAgreesWithSingleAgentForm) {
-  FusionPipeline single(fixture().model), batch(fixture().model);
-  const auto& samples = fixture().set.samples;
+  FusionPipeline single(pipeline_fixture().model), batch(pipeline_fixture().model);
+  const auto& samples = pipeline_fixture().set.samples;
   std::vector<HistoryView> histories;
   std::vector<const Trajectory*> baselines;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     histories.emplace_back(samples[i].history);
-    baselines.push_back(&fixture().set.baselines[i].most_probable());
+    baselines.push_back(&pipeline_fixture().set.baselines[i].most_probable());
   }
   std::vector<FusionResult> out(samples.size());
   batch.fuse_batch(histories, baselines, out);  // 60 agents: one full block of 32 and a partial one
@@ -118,13 +118,13 @@ TEST(FusionPipeline, HeldOutAdeEqualsTheTrainingSummary) {
   // train_fusion recomputes the kept network's held-out ADE in the feature
   // frame; the pipeline works in the world frame on the raw samples.
   const test::SyntheticSet held = test::make_synthetic_set("h", 100, 22);
-  FusionPipeline pipeline(fixture().model);
+  FusionPipeline pipeline(pipeline_fixture().model);
   double ade = 0;
   for (std::size_t i = 0; i < held.samples.size(); ++i) {
     const FusionResult r = pipeline.fuse(held.samples[i].history, held.baselines[i].most_probable());
     for (int t = 0; t < 6; ++t) ade += (r.fused.row(t).transpose() - held.samples[i].future[t]).norm() / 6.0;
   }
-  EXPECT_NEAR(ade / 100.0, fixture().model.training.heldout_ade, 1e-9);
+  EXPECT_NEAR(ade / 100.0, pipeline_fixture().model.training.heldout_ade, 1e-9);
 }
 
 TEST(FusionPipeline, TranslateFrameModelAlsoGivesConvexOutput) {
@@ -133,8 +133,8 @@ TEST(FusionPipeline, TranslateFrameModelAlsoGivesConvexOutput) {
   // candidate is its world one minus that origin. The output is still the
   // convex combination sum_k w_k C_k of the world-frame candidates.
   FusionPipeline pipeline(test::small_trained_model(FeatureFrame::kTranslate));
-  const Sample& s = fixture().set.samples[0];
-  const FusionResult r = pipeline.fuse(s.history, fixture().set.baselines[0].most_probable());
+  const Sample& s = pipeline_fixture().set.samples[0];
+  const FusionResult r = pipeline.fuse(s.history, pipeline_fixture().set.baselines[0].most_probable());
   const FusionInputs& in = pipeline.last_inputs();
   EXPECT_EQ(in.frame.origin.x(), s.history.back().x());
   EXPECT_EQ(in.frame.origin.y(), s.history.back().y());
@@ -160,8 +160,8 @@ TEST(FusionPipeline, TranslateFrameOutputMovesWithTheInput) {
   // shifting history and baseline by d leaves the weights as they were and
   // shifts the fused trajectory by d.
   FusionPipeline pipeline(test::small_trained_model(FeatureFrame::kTranslate));
-  const Sample& s = fixture().set.samples[5];
-  const Trajectory& c0 = fixture().set.baselines[5].most_probable();
+  const Sample& s = pipeline_fixture().set.samples[5];
+  const Trajectory& c0 = pipeline_fixture().set.baselines[5].most_probable();
   const FusionResult r = pipeline.fuse(s.history, c0);
   const Point2 d(125.0, -40.0);
   std::vector<Point2> shifted_history;
@@ -176,9 +176,9 @@ TEST(FusionPipeline, TranslateFrameOutputMovesWithTheInput) {
 }
 
 TEST(FusionPipeline, RejectsHistoryOfWrongLength) {
-  FusionPipeline pipeline(fixture().model);
-  std::vector<Point2> h(fixture().set.samples[0].history.begin(), fixture().set.samples[0].history.end() - 1);
-  EXPECT_THROW(pipeline.fuse(h, fixture().set.baselines[0].most_probable()), InputError);
+  FusionPipeline pipeline(pipeline_fixture().model);
+  std::vector<Point2> h(pipeline_fixture().set.samples[0].history.begin(), pipeline_fixture().set.samples[0].history.end() - 1);
+  EXPECT_THROW(pipeline.fuse(h, pipeline_fixture().set.baselines[0].most_probable()), InputError);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ namespace {
 
 using namespace test;
 
-std::string error_of(const std::function<void()>& f) {
+std::string platoon_error(const std::function<void()>& f) {
   try {
     f();
   } catch (const InputError& e) {
@@ -34,7 +34,7 @@ std::string error_of(const std::function<void()>& f) {
 constexpr const char* kEgoHead = "family: highway\nego:\n  id: ego\n  depart: 1\n";
 
 TEST(EgoPlatoonYaml, UnknownSpeedProfileKeyNamesFileLineAndPath) {
-  const auto err = error_of([] {
+  const auto err = platoon_error([] {
     scenario_from_yaml(std::string(kEgoHead) + "  speed_profile:\n    speed: [1, 2]\n    dcel: 3\n", "s.yaml", "");
   });
   EXPECT_NE(err.find("s.yaml:7"), std::string::npos) << err;
@@ -42,14 +42,14 @@ TEST(EgoPlatoonYaml, UnknownSpeedProfileKeyNamesFileLineAndPath) {
 }
 
 TEST(EgoPlatoonYaml, BadValuesNameTheirKey) {
-  const auto reversed = error_of(
+  const auto reversed = platoon_error(
       [] { scenario_from_yaml(std::string(kEgoHead) + "  speed_profile: {decel: [7, 1]}\n", "s.yaml", ""); });
   EXPECT_NE(reversed.find("s.yaml:5"), std::string::npos) << reversed;
   EXPECT_NE(reversed.find("'ego.speed_profile.decel'"), std::string::npos) << reversed;
   const auto radius =
-      error_of([] { scenario_from_yaml(std::string(kEgoHead) + "  sample_radius: 0\n", "s.yaml", ""); });
+      platoon_error([] { scenario_from_yaml(std::string(kEgoHead) + "  sample_radius: 0\n", "s.yaml", ""); });
   EXPECT_NE(radius.find("'ego.sample_radius' must be positive"), std::string::npos) << radius;
-  const auto share = error_of(
+  const auto share = platoon_error(
       [] { scenario_from_yaml(std::string(kEgoHead) + "  speed_profile: {stop_share: 1.5}\n", "s.yaml", ""); });
   EXPECT_NE(share.find("'ego.speed_profile.stop_share'"), std::string::npos) << share;
 }

@@ -17,7 +17,7 @@ namespace {
 using namespace test;
 using trajfuse::test::TempDir;
 
-StudyScoring scoring() {
+StudyScoring study_scoring() {
   StudyScoring s;
   s.tick = 0.5;
   s.warnings.warn_ttc = 3.0;
@@ -48,7 +48,7 @@ TEST(ClosedLoopStudyStats, RatesPerHundredKmAreSummedCountsOverSummedDistance) {
   b.seed = 2, b.distance_m = 5000.0, b.collisions = 1, b.collisions_all = 1, b.hard_brakes = 2, b.progress_m = 4000;
   b.egos = 2;
   const auto runs = read_all({write_fake_run(dir.path(), a), write_fake_run(dir.path(), b)});
-  const auto agg = aggregate_study(runs, {"conflict_test"}, {"cv"}, {1, 2}, scoring());
+  const auto agg = aggregate_study(runs, {"conflict_test"}, {"cv"}, {1, 2}, study_scoring());
   const auto j = closed_loop_json(agg);
   const auto& r = result(j, "cv");
   // 3 collisions over 15 km = 20 per 100 km; 6 hard brakes = 40; 4 of all pairs = 26.67.
@@ -73,7 +73,7 @@ TEST(ClosedLoopStudyStats, SsmExtremesIgnoreRunsWithoutMeasurements) {
   b.seed = 2, b.min_ttc = 1.25, b.max_drac = 1.0, b.min_pet = nullptr;
   c.seed = 3;  // nothing measured
   const auto runs = read_all({write_fake_run(dir.path(), a), write_fake_run(dir.path(), b), write_fake_run(dir.path(), c)});
-  const auto j = closed_loop_json(aggregate_study(runs, {"conflict_test"}, {"cv"}, {1, 2, 3}, scoring()));
+  const auto j = closed_loop_json(aggregate_study(runs, {"conflict_test"}, {"cv"}, {1, 2, 3}, study_scoring()));
   const auto& r = result(j, "cv");
   EXPECT_DOUBLE_EQ(r["min_ttc"].get<double>(), 1.25);
   EXPECT_DOUBLE_EQ(r["max_drac"].get<double>(), 3.0);
@@ -85,7 +85,7 @@ TEST(ClosedLoopStudyStats, AMissingRunIsNamedAndLeftOutOfTheTotals) {
   FakeRun a;
   a.collisions = 1;
   const auto runs = read_all({write_fake_run(dir.path(), a)});
-  const auto j = closed_loop_json(aggregate_study(runs, {"conflict_test"}, {"cv"}, {1, 2}, scoring()));
+  const auto j = closed_loop_json(aggregate_study(runs, {"conflict_test"}, {"cv"}, {1, 2}, study_scoring()));
   const auto& r = result(j, "cv");
   EXPECT_EQ(r["runs"], 1);
   EXPECT_EQ(r["missing_seeds"], nlohmann::json::array({2}));
@@ -155,7 +155,7 @@ TEST(ClosedLoopStudyStats, ComparisonsPairFusedWithBaselineAndCvOnCommonSeedsOnl
       dirs.push_back(write_fake_run(dir.path(), r));
     }
   }
-  const auto agg = aggregate_study(read_all(dirs), {"conflict_test"}, {"fused", "baseline", "cv"}, {1, 2, 3, 4}, scoring());
+  const auto agg = aggregate_study(read_all(dirs), {"conflict_test"}, {"fused", "baseline", "cv"}, {1, 2, 3, 4}, study_scoring());
   ASSERT_EQ(agg.comparisons.size(), 2u);
   const auto& vb = agg.comparisons[0];
   const auto& vc = agg.comparisons[1];
@@ -189,7 +189,7 @@ RunRecord events_run(const TempDir& dir) {
 
 std::vector<StudyEvent> events_of(const RunRecord& r) {
   const auto ticks = warning_ticks(r);
-  const auto sc = scoring();
+  const auto sc = study_scoring();
   return run_events(r, score_warnings(ticks, sc.warnings, sc.tick, r.metrics.ego_time_s / 3600.0), sc.tick,
                     sc.warnings);
 }
@@ -242,7 +242,7 @@ TEST(ClosedLoopStudyStats, ACollisionIsWarnedWhenTheLastWarningIsAtMostWarnTtcOl
 TEST(ClosedLoopStudyStats, TickCountsFollowWarningAndTrueConflict) {
   TempDir dir;
   const std::vector<RunRecord> runs = {events_run(dir)};
-  const auto agg = aggregate_study(runs, {"conflict_test"}, {"cv"}, {1}, scoring());
+  const auto agg = aggregate_study(runs, {"conflict_test"}, {"cv"}, {1}, study_scoring());
   const auto& w = agg.summaries.at(0).warnings;
   // TP: 11.0, 11.5, 20.5, 30.0; FP: 10.5; FN: 20.0, 31.0; TN: 10.0, 12.0.
   EXPECT_EQ(w.tp, 4u);

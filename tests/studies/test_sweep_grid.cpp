@@ -18,7 +18,7 @@ using trajfuse::test::source_dir;
 
 std::string scenarios_dir() { return source_dir() + "/scenarios"; }
 
-SweepConfig parse(const std::string& body) {
+SweepConfig parse_sweep(const std::string& body) {
   return sweep_config_from_yaml("name: t\nscenarios: {highway: highway.yaml, curves: curves.yaml}\n" + body, "t.yaml",
                                 scenarios_dir());
 }
@@ -30,7 +30,7 @@ std::vector<std::string> ids(const std::vector<SweepJob>& jobs) {
 }
 
 TEST(SweepGrid, FullGridIsTheProductOfItsAxes) {
-  const auto c = parse("parameters: {traffic.demand: [1000, 2000, 3000], duration: [10, 20]}\nseeds: [1, 2]\n");
+  const auto c = parse_sweep("parameters: {traffic.demand: [1000, 2000, 3000], duration: [10, 20]}\nseeds: [1, 2]\n");
   EXPECT_EQ(expand_grid(c).size(), 2u * 3u * 2u * 2u);
 }
 
@@ -74,7 +74,7 @@ TEST(SweepGrid, ClosedLoopJobsCarryTheirParametersAndTheirVariantsArguments) {
 }
 
 TEST(SweepGrid, ExcludeDropsEveryJobMatchingAllKeysOfAnEntry) {
-  const auto c = parse(
+  const auto c = parse_sweep(
       "parameters: {traffic.demand: [1000, 2000]}\nseeds: [1, 2]\n"
       "exclude: [{scenario: curves, traffic.demand: 2000}, {seed: 2, scenario: highway}]\n");
   // 8 jobs; the first entry removes curves x 2000 x {1,2}, the second highway x seed 2 x {1000,2000}.
@@ -84,7 +84,7 @@ TEST(SweepGrid, ExcludeDropsEveryJobMatchingAllKeysOfAnEntry) {
 }
 
 TEST(SweepGrid, IncludeAddsJobsAfterExcludeAndDeduplicatesGridJobs) {
-  const auto c = parse(
+  const auto c = parse_sweep(
       "parameters: {traffic.demand: [1000]}\nseeds: [1]\n"
       "exclude: [{scenario: curves}]\n"
       "include: [{scenario: curves, seed: 9, traffic.demand: 1000}, {scenario: highway, seed: 1, traffic.demand: 1000},"
@@ -95,12 +95,12 @@ TEST(SweepGrid, IncludeAddsJobsAfterExcludeAndDeduplicatesGridJobs) {
 }
 
 TEST(SweepGrid, SeedRangeExpandsInclusive) {
-  const auto c = parse("seeds: \"3..6\"\n");
+  const auto c = parse_sweep("seeds: \"3..6\"\n");
   EXPECT_EQ(c.seeds, (std::vector<std::int64_t>{3, 4, 5, 6}));
 }
 
 TEST(SweepGrid, JobArgumentsCarryOverridesExtraArgsAndOut) {
-  const auto c = parse("parameters: {traffic.demand: [1000]}\nseeds: [4]\nargs: [--duration, \"10\"]\n");
+  const auto c = parse_sweep("parameters: {traffic.demand: [1000]}\nseeds: [4]\nargs: [--duration, \"10\"]\n");
   const auto jobs = expand_grid(c);
   ASSERT_EQ(jobs.size(), 2u);
   const std::vector<std::string> expected = {"simulate", "--scenario", scenarios_dir() + "/curves.yaml", "--seed", "4",
@@ -121,7 +121,7 @@ TEST(SweepGrid, ClosedLoopJobsNameTheirSeedRangeAndPredictor) {
 
 void expect_input_error(const std::string& body, const std::string& fragment) {
   try {
-    parse(body);
+    parse_sweep(body);
     ADD_FAILURE() << "accepted: " << body;
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
@@ -172,7 +172,7 @@ TEST(SweepShippedConfigs, FamiliesParsesAndCoversEveryBuiltinFamily) {
 }
 
 TEST(SweepDefaults, PolicyAndSlurmDefaultsAreTheDocumentedOnes) {
-  const auto c = parse("seeds: [1]\n");
+  const auto c = parse_sweep("seeds: [1]\n");
   EXPECT_EQ(c.job.timeout, 1800.0);
   EXPECT_EQ(c.job.retries, 1);
   EXPECT_EQ(c.slurm.shards, 4);
@@ -200,7 +200,7 @@ TEST(SweepShard, ParsesIndexOverCountAndRejectsOutOfRange) {
 }
 
 std::vector<SweepJob> big_grid() {
-  return expand_grid(parse("parameters: {traffic.demand: [1000, 2000, 3000], duration: [10, 20, 30]}\nseeds: \"1..6\"\n"));
+  return expand_grid(parse_sweep("parameters: {traffic.demand: [1000, 2000, 3000], duration: [10, 20, 30]}\nseeds: \"1..6\"\n"));
 }
 
 TEST(SweepShard, ShardsPartitionTheSweep) {
@@ -227,7 +227,7 @@ TEST(SweepShard, AssignmentIsStableUnderReorderingAndGrowth) {
   std::shuffle(jobs.begin(), jobs.end(), rng);
   // A grid written in another order, with another axis value, keeps every old job's shard.
   auto grown = expand_grid(
-      parse("seeds: \"1..6\"\nparameters: {duration: [30, 10, 20, 40], traffic.demand: [3000, 1000, 2000]}\n"));
+      parse_sweep("seeds: \"1..6\"\nparameters: {duration: [30, 10, 20, 40], traffic.demand: [3000, 1000, 2000]}\n"));
   grown.insert(grown.end(), jobs.begin(), jobs.end());
   for (int i = 0; i < 4; ++i) {
     for (const auto& j : select_shard(grown, Shard{i, 4})) {

@@ -23,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace trajfuse::sim::test;
 
-std::string error_of(const std::string& yaml) {
+std::string transfer_error(const std::string& yaml) {
   try {
     study_config_from_yaml(yaml, "r.yaml");
   } catch (const InputError& e) {
@@ -48,24 +48,24 @@ TEST(TransferConfig, ShippedTransferConfigReadsAndEveryBadKeyNamesFileLineAndKey
   EXPECT_NE(study_config_json(c).find("\"transfer\""), std::string::npos);
 
   const std::string head = "transfer:\n  predictors:\n    - {name: a, predictor: context_net}\n";
-  EXPECT_EQ(error_of(head + "    - {name: b, predictor: context_net, topk: 5}\n"),
+  EXPECT_EQ(transfer_error(head + "    - {name: b, predictor: context_net, topk: 5}\n"),
             "r.yaml:4: unknown key 'transfer.predictors[1].topk'");
-  EXPECT_EQ(error_of(head + "  seedz: [1]\n"), "r.yaml:4: unknown key 'transfer.seedz'");
-  EXPECT_EQ(error_of(head + "    - {name: f, predictor: file}\n"),
+  EXPECT_EQ(transfer_error(head + "  seedz: [1]\n"), "r.yaml:4: unknown key 'transfer.seedz'");
+  EXPECT_EQ(transfer_error(head + "    - {name: f, predictor: file}\n"),
             "r.yaml:4: key 'transfer.predictors[1].path' is required for a file predictor");
-  EXPECT_EQ(error_of(head + "    - {name: f, predictor: file, path: a.jsonl}\n"),
+  EXPECT_EQ(transfer_error(head + "    - {name: f, predictor: file, path: a.jsonl}\n"),
             "r.yaml:4: key 'transfer.predictors[1].eval_path' is required for a file predictor");
-  EXPECT_EQ(error_of(head + "    - {name: c, predictor: context_net, eval_path: a.jsonl}\n"),
+  EXPECT_EQ(transfer_error(head + "    - {name: c, predictor: context_net, eval_path: a.jsonl}\n"),
             "r.yaml:4: key 'transfer.predictors[1].eval_path' applies to a file predictor only");
-  EXPECT_EQ(error_of(head + "    - {name: x, predictor: knn}\n"),
+  EXPECT_EQ(transfer_error(head + "    - {name: x, predictor: knn}\n"),
             "r.yaml:4: key 'transfer.predictors[1].predictor' is 'knn', expected context_net, file or external");
-  EXPECT_EQ(error_of(head + "    - {name: c, predictor: context_net, top_k: 0}\n"),
+  EXPECT_EQ(transfer_error(head + "    - {name: c, predictor: context_net, top_k: 0}\n"),
             "r.yaml:4: key 'transfer.predictors[1].top_k' must be at least 1");
-  EXPECT_NE(error_of(head + "    - {name: a, predictor: context_net, top_k: 5}\n").find("names 'a' twice"),
+  EXPECT_NE(transfer_error(head + "    - {name: a, predictor: context_net, top_k: 5}\n").find("names 'a' twice"),
             std::string::npos);
-  EXPECT_NE(error_of(head + "  seeds: [1, 1]\n").find("names seed 1 twice"), std::string::npos);
-  EXPECT_NE(error_of(head + "    - {name: 'a b', predictor: context_net}\n").find("may hold only"), std::string::npos);
-  EXPECT_NE(error_of("transfer: {predictors: []}\n").find("at least one predictor"), std::string::npos);
+  EXPECT_NE(transfer_error(head + "  seeds: [1, 1]\n").find("names seed 1 twice"), std::string::npos);
+  EXPECT_NE(transfer_error(head + "    - {name: 'a b', predictor: context_net}\n").find("may hold only"), std::string::npos);
+  EXPECT_NE(transfer_error("transfer: {predictors: []}\n").find("at least one predictor"), std::string::npos);
   EXPECT_FALSE(study_config_from_yaml("transfer: {enabled: false}\n", "r.yaml").transfer.enabled);
 }
 
