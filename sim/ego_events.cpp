@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "formats/time_ms.hpp"
+#include "sim/lane_graph.hpp"
 #include "sim/stressors.hpp"
 
 namespace trajfuse::sim {
@@ -16,10 +18,6 @@ namespace trajfuse::sim {
 namespace {
 
 using libsumo::Vehicle;
-
-std::int64_t ms(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1000.0)); }
-
-bool internal_lane(const std::string& lane) { return !lane.empty() && lane.front() == ':'; }
 
 // SUMO's default lane-change mode (1621), restored when an intruder is released.
 constexpr int kLaneChangeModeDefault = 0b011001010101;
@@ -157,11 +155,11 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
 
 void EgoEventEngine::on_step(const SumoSession& session, std::int64_t t_ms, std::int64_t ego_depart_ms,
                              bool ego_present) {
-  const std::int64_t step_ms = ms(session.step_length());
+  const std::int64_t step_ms = to_ms(session.step_length());
   for (State& e : events_) {
     if (e.phase == Phase::done) continue;
     if (e.phase == Phase::waiting) {
-      if (!ego_present || ego_depart_ms < 0 || t_ms < ego_depart_ms + ms(e.event.at)) continue;
+      if (!ego_present || ego_depart_ms < 0 || t_ms < ego_depart_ms + to_ms(e.event.at)) continue;
     }
     if (e.event.kind == "cut_in") {
       step_cut_in(session, e, t_ms, step_ms);
@@ -179,7 +177,7 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
     switch (e.phase) {
       case Phase::waiting: {
         const std::string lane = Vehicle::getLaneID(ego_);
-        if (internal_lane(lane)) return;
+        if (is_internal_lane(lane)) return;
         const std::string edge = Vehicle::getRoadID(ego_);
         const int lanes = libsumo::Edge::getLaneNumber(edge);
         const int index = Vehicle::getLaneIndex(ego_);
@@ -223,7 +221,7 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
         }
         const double v_ego = Vehicle::getSpeed(ego_);
         Vehicle::setSpeed(e.id, v_ego + ev.speed_delta);
-        if (Vehicle::getRoadID(e.id) == Vehicle::getRoadID(ego_) && !internal_lane(Vehicle::getLaneID(ego_))) {
+        if (Vehicle::getRoadID(e.id) == Vehicle::getRoadID(ego_) && !is_internal_lane(Vehicle::getLaneID(ego_))) {
           const double gap = Vehicle::getLanePosition(e.id) - Vehicle::getLength(e.id) - Vehicle::getLanePosition(ego_);
           if (gap >= ev.gap) {
             e.target_lane = Vehicle::getLaneIndex(ego_);
@@ -240,7 +238,7 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
         return;
       }
       case Phase::cutting: {
-        if (ev.brake_decel > 0 && t_ms >= e.phase_ms + ms(ev.brake_delay)) {
+        if (ev.brake_decel > 0 && t_ms >= e.phase_ms + to_ms(ev.brake_delay)) {
           e.speed = Vehicle::getSpeed(e.id);
           Vehicle::setSpeedMode(e.id, kSpeedModeNoDecelLimit);
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
@@ -250,7 +248,7 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
           Vehicle::setSpeed(e.id, std::max(0.0, e.speed - first * static_cast<double>(step_ms) / 1000.0));
           return;
         }
-        if (ev.brake_decel <= 0 && t_ms >= e.phase_ms + ms(ev.lane_change_duration + ev.brake_duration)) {
+        if (ev.brake_decel <= 0 && t_ms >= e.phase_ms + to_ms(ev.lane_change_duration + ev.brake_duration)) {
           release(session, e);
           return;
         }
@@ -260,7 +258,7 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
       case Phase::braking: {
         const bool two_stage = ev.pre_brake_decel > 0.0;
         const double pre = two_stage ? ev.pre_brake_duration : 0.0;
-        if (t_ms >= e.phase_ms + ms(pre + ev.brake_duration)) {
+        if (t_ms >= e.phase_ms + to_ms(pre + ev.brake_duration)) {
           release(session, e);
           return;
         }
@@ -287,7 +285,7 @@ void EgoEventEngine::step_runner(const SumoSession& session, State& e, std::int6
     switch (e.phase) {
       case Phase::waiting: {
         const std::string lane = Vehicle::getLaneID(ego_);
-        if (internal_lane(lane)) return;
+        if (is_internal_lane(lane)) return;
         const double d_ego = libsumo::Lane::getLength(lane) - Vehicle::getLanePosition(ego_);
         const auto tls = Vehicle::getNextTLS(ego_);
         const bool green = !tls.empty() && (tls.front().state == 'G' || tls.front().state == 'g');
@@ -357,7 +355,7 @@ void EgoEventEngine::step_pull_out(const SumoSession& session, State& e, std::in
     switch (e.phase) {
       case Phase::waiting: {
         const std::string lane = Vehicle::getLaneID(ego_);
-        if (internal_lane(lane)) return;
+        if (is_internal_lane(lane)) return;
         const std::string edge = Vehicle::getRoadID(ego_);
         const int lanes = libsumo::Edge::getLaneNumber(edge);
         const int index = Vehicle::getLaneIndex(ego_);
@@ -395,7 +393,7 @@ void EgoEventEngine::step_pull_out(const SumoSession& session, State& e, std::in
           lift_accel_limit(e.id, ev.pull_accel);
         }
         accelerate();
-        if (Vehicle::getRoadID(e.id) == Vehicle::getRoadID(ego_) && !internal_lane(Vehicle::getLaneID(ego_))) {
+        if (Vehicle::getRoadID(e.id) == Vehicle::getRoadID(ego_) && !is_internal_lane(Vehicle::getLaneID(ego_))) {
           const double gap = Vehicle::getLanePosition(e.id) - Vehicle::getLength(e.id) - Vehicle::getLanePosition(ego_);
           if (gap <= ev.gap) {
             e.target_lane = Vehicle::getLaneIndex(ego_);

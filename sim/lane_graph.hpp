@@ -13,6 +13,9 @@
 
 namespace trajfuse::sim {
 
+// SUMO names the lanes inside a junction ":<junction>_<n>_<i>".
+inline bool is_internal_lane(const std::string& lane) { return !lane.empty() && lane.front() == ':'; }
+
 struct LaneInfo {
   std::string id;
   std::string edge;

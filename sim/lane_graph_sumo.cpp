@@ -23,7 +23,7 @@ std::vector<LaneInfo> read_sumo_lanes(const SumoSession& session) {
       LaneInfo info;
       info.id = id;
       info.edge = libsumo::Lane::getEdgeID(id);
-      info.internal = !id.empty() && id.front() == ':';
+      info.internal = is_internal_lane(id);
       for (const auto& p : libsumo::Lane::getShape(id).value) info.shape.emplace_back(p.x, p.y);
       for (const auto& link : libsumo::Lane::getLinks(id)) {
         // A link through a junction continues on its internal lane, which

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "formats/time_ms.hpp"
+#include "sim/lane_graph.hpp"
+
 namespace trajfuse::sim {
 
 namespace {
@@ -16,10 +19,6 @@ constexpr const char* kKindNames[] = {"hard_braking", "acceleration_bursts", "cu
                                       "right_of_way_violations"};
 // Random vehicles tried per event before giving up on it for this step.
 constexpr int kPicksPerEvent = 8;
-
-std::int64_t ms(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1000.0)); }
-
-bool internal_lane(const std::string& lane) { return !lane.empty() && lane.front() == ':'; }
 
 }  // namespace
 
@@ -66,7 +65,7 @@ bool StressorEngine::try_start(const SumoSession& session, Kind kind, const std:
         const auto& p = st_.hard_braking;
         if (v < p.min_speed) return false;
         e.rate = rng_.uniform(p.decel.lo, p.decel.hi);
-        e.end_ms = t_ms + ms(rng_.uniform(p.duration.lo, p.duration.hi));
+        e.end_ms = t_ms + to_ms(rng_.uniform(p.duration.lo, p.duration.hi));
         e.saved_mode = Vehicle::getSpeedMode(id);
         Vehicle::setSpeedMode(id, kSpeedModeNoDecelLimit);
         break;
@@ -76,14 +75,14 @@ bool StressorEngine::try_start(const SumoSession& session, Kind kind, const std:
         const auto leader = Vehicle::getLeader(id, p.min_gap_ahead);
         if (!leader.first.empty() && leader.second < p.min_gap_ahead) return false;
         e.rate = rng_.uniform(p.accel.lo, p.accel.hi);
-        e.end_ms = t_ms + ms(rng_.uniform(p.duration.lo, p.duration.hi));
+        e.end_ms = t_ms + to_ms(rng_.uniform(p.duration.lo, p.duration.hi));
         e.saved_mode = Vehicle::getSpeedMode(id);
         Vehicle::setSpeedMode(id, kSpeedModeNoAccelLimit);
         break;
       }
       case kCutIn: {
         const auto& p = st_.cut_ins;
-        if (v < p.min_speed || internal_lane(lane)) return false;
+        if (v < p.min_speed || is_internal_lane(lane)) return false;
         const int lanes = libsumo::Edge::getLaneNumber(Vehicle::getRoadID(id));
         const int index = Vehicle::getLaneIndex(id);
         // Try both sides, in an order drawn from the seed.
@@ -99,7 +98,7 @@ bool StressorEngine::try_start(const SumoSession& session, Kind kind, const std:
           if (target >= 0) break;
         }
         if (target < 0) return false;
-        e.end_ms = t_ms + ms(p.duration);
+        e.end_ms = t_ms + to_ms(p.duration);
         e.saved_mode = Vehicle::getLaneChangeMode(id);
         Vehicle::setLaneChangeMode(id, kLaneChangeModeCutIn);
         Vehicle::changeLane(id, target, p.duration);
@@ -107,10 +106,10 @@ bool StressorEngine::try_start(const SumoSession& session, Kind kind, const std:
       }
       case kRightOfWay: {
         const auto& p = st_.right_of_way_violations;
-        if (internal_lane(lane) || v < 1.0) return false;
+        if (is_internal_lane(lane) || v < 1.0) return false;
         if (libsumo::Lane::getLinks(lane).empty()) return false;  // no junction ahead
         if (libsumo::Lane::getLength(lane) - Vehicle::getLanePosition(id) > p.approach_distance) return false;
-        e.end_ms = t_ms + ms(p.duration);
+        e.end_ms = t_ms + to_ms(p.duration);
         e.saved_mode = Vehicle::getSpeedMode(id);
         Vehicle::setSpeedMode(id, kSpeedModeIgnoreRightOfWay);
         break;
@@ -156,7 +155,7 @@ void StressorEngine::finish(const SumoSession& session, const Event& e) {
 }
 
 void StressorEngine::on_step(const SumoSession& session, std::int64_t t_ms, std::size_t vehicles_on_road) {
-  const std::int64_t step_ms = ms(session.step_length());
+  const std::int64_t step_ms = to_ms(session.step_length());
   for (std::size_t i = 0; i < active_.size();) {
     Event& e = active_[i];
     if (t_ms >= e.end_ms) {
