@@ -6,6 +6,7 @@
 #include "apps/command.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/path_guard.hpp"
+#include "predictor/sample_json.hpp"
 #include "predictor/sample_reader.hpp"
 
 namespace trajfuse::cli {
@@ -24,7 +25,8 @@ int run_export_samples(const ExportOptions& opt) {
   SampleReader reader(opt.in);
   AtomicFileWriter out(opt.out);
   Sample s;
-  while (reader.next(s)) out.stream() << dump_json(sample_to_json(s)) << '\n';
+  std::string line;
+  while (reader.next(s)) write_sample_line(out.stream(), s, line);
   out.commit();
   return 0;
 }

@@ -21,6 +21,7 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/path_guard.hpp"
+#include "predictor/sample_json.hpp"
 #include "predictor/validation.hpp"
 #include "predictor/version.hpp"
 
@@ -82,11 +83,12 @@ WindowStats write_samples_file(const TrackSet& tracks, const ImportConfig& confi
   ctx.ego_agent = ego;
   WindowStats stats;
   AtomicFileWriter out(path);
+  std::string line;
   build_windows(tracks, config.windows, ctx, [&](const Sample& s) {
     if (!ego.empty() && s.agent == ego) return;
     ++stats.samples;
     ++stats.regimes[static_cast<int>(regime_from_name(s.regime))];
-    out.stream() << dump_json(sample_to_json(s)) << '\n';
+    write_sample_line(out.stream(), s, line);
   });
   out.commit();
   return stats;

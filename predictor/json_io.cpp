@@ -14,14 +14,18 @@
 
 namespace trajfuse {
 
-void append_double(std::string& out, double value) {
+std::size_t format_double_chars(double value, char (&buf)[32]) {
   if (!std::isfinite(value)) throw InputError("cannot write a non-finite number to JSON");
   // to_chars with a precision is defined as printf's "%.17g" in the C locale,
   // without printf's format parsing and locale look-ups (a third of the time
   // of writing samples went there).
-  char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, 17);
-  out.append(buf, r.ptr);
+  return static_cast<std::size_t>(r.ptr - buf);
+}
+
+void append_double(std::string& out, double value) {
+  char buf[32];
+  out.append(buf, format_double_chars(value, buf));
 }
 
 std::string format_double(double value) {

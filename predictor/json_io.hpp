@@ -17,6 +17,8 @@ namespace trajfuse {
 // Throws InputError on a non-finite value (JSON has no NaN or infinity).
 std::string format_double(double value);
 void append_double(std::string& out, double value);
+// The same characters into `buf` (no terminating NUL); returns their count.
+std::size_t format_double_chars(double value, char (&buf)[32]);
 
 // Serialises compactly, doubles with 17 significant digits, object keys in the
 // json type's own order. Throws InputError on a non-finite number.

@@ -6,6 +6,7 @@
 #include "predictor/json_io.hpp"
 #include "predictor/validation.hpp"
 #include "predictor/sample_reader.hpp"
+#include "predictor/sample_json.hpp"
 
 namespace trajfuse {
 
@@ -258,7 +259,8 @@ std::vector<Prediction> read_predictions(const std::string& path, const SampleSh
 
 void write_samples(const std::string& path, const std::vector<Sample>& samples) {
   AtomicFileWriter w(path);
-  for (const auto& s : samples) w.stream() << dump_json(sample_to_json(s)) << '\n';
+  std::string line;
+  for (const auto& s : samples) write_sample_line(w.stream(), s, line);
   w.commit();
 }
 

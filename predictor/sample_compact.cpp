@@ -6,6 +6,7 @@
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/lane_cut.hpp"
+#include "predictor/sample_json.hpp"
 #include "predictor/zstd_stream.hpp"
 
 namespace trajfuse {
@@ -78,8 +79,7 @@ const CompactSampleWriter::Lane* CompactSampleWriter::lane(const std::string& sc
 }
 
 void CompactSampleWriter::write(const Sample& s, const std::vector<LaneCut>& cuts) {
-  nlohmann::ordered_json j = sample_to_json(s);
-  auto& map = j["map"];
+  cut_of_entry_.assign(s.map.size(), nullptr);
   for (std::size_t i = 0; i < s.map.size() && i < cuts.size(); ++i) {
     const LaneCenterline& c = s.map[i];
     const LaneCut& cut = cuts[i];
@@ -91,9 +91,14 @@ void CompactSampleWriter::write(const Sample& s, const std::vector<LaneCut>& cut
     // Store the cut only when the reader's recomputation gives these very
     // bits; anything else keeps its points, so reading is always exact.
     if (!same_bits(cut_polyline(l->shape, l->arc, cut.from, cut.to, cut.spacing), c.points)) continue;
-    map[i] = nlohmann::ordered_json{{"lane", c.lane}, {"cut", {cut.from, cut.to, cut.spacing}}};
+    cut_of_entry_[i] = &cut;
   }
-  put(dump_json(j));
+  // Straight into one reused string (predictor/sample_json.hpp): the JSON
+  // tree cost more than SUMO's whole stepping.
+  line_.clear();
+  append_sample_json(line_, s, cut_of_entry_);
+  line_.push_back('\n');
+  zstd_->write(line_);
 }
 
 void CompactSampleWriter::finish() { zstd_->finish(); }

@@ -64,7 +64,8 @@ class CompactSampleWriter {
   std::unique_ptr<ZstdWriter> zstd_;
   LaneShapeLookup shapes_;
   std::map<std::string, Lane> lanes_;  // "scene\nlane" -> shape written
-  std::string line_;
+  std::string line_;                         // reused for every sample
+  std::vector<const LaneCut*> cut_of_entry_;  // per map entry: its cut, or null (points)
 };
 
 // Reads the compact file's non-sample records and turns its cut map entries

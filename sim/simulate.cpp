@@ -11,6 +11,7 @@
 #include "predictor/json_io.hpp"
 #include "predictor/staged_folder.hpp"
 #include "predictor/sample_compact.hpp"
+#include "predictor/sample_json.hpp"
 #include "predictor/version.hpp"
 #include "common/cpu_time.hpp"
 #include "common/hash.hpp"
@@ -129,6 +130,7 @@ SimulateSummary simulate(const SimulateRequest& req) {
   std::optional<EgoSampleFilter> near_ego;
   if (s.ego && s.ego->sample_radius) near_ego.emplace(run.tracks, s.ego->id, *s.ego->sample_radius);
   WindowStats kept;
+  std::string line;  // one JSONL line, reused (predictor/sample_json.hpp)
   WindowStats stats = build_windows(run.tracks, req.config.windows, ctx, [&](const Sample& sample) {
     if (near_ego) {
       if (!near_ego->keep(sample)) return;
@@ -140,7 +142,7 @@ SimulateSummary simulate(const SimulateRequest& req) {
     if (compact) {
       compact->write(sample, lane_map.last_cuts());
     } else {
-      samples.stream() << dump_json(sample_to_json(sample)) << '\n';
+      write_sample_line(samples.stream(), sample, line);
     }
     write_cpu += thread_cpu_seconds() - c0;
     write_time += Clock::now() - w0;
