@@ -144,5 +144,37 @@ TEST(SimulateExisting, TheNoisyHighwayVariantHasAboutTwentyCentimetresOfNoise) {
   EXPECT_NEAR(res.sd, 0.2, 0.2 * 0.1);
 }
 
+// Issue 19: `--quiet` lets nothing through to stdout, not even what a
+// scenario's own config asks SUMO to report. This config turns on SUMO's
+// verbose loading messages, its end-of-run statistics and rerouting (whose
+// router prints "DijkstraRouter answered ..." when the simulation closes);
+// all of it must land in the run's sumo.log (sim/session.cpp captures the
+// start and the close of libsumo), none on stdout or stderr.
+TEST(SimulateExisting, QuietKeepsSumosReportsAndRouterStatisticsOutOfStdout) {
+  TempDir dir, out;
+  make_sumocfg(dir);
+  write_file(dir.file("chatty.sumocfg"), R"(<configuration>
+  <input><net-file value="road.net.xml"/><route-files value="road.rou.xml"/></input>
+  <routing><device.rerouting.probability value="1"/><device.rerouting.period value="5"/></routing>
+  <report><verbose value="true"/><duration-log.statistics value="true"/></report>
+</configuration>
+)");
+  const auto r = simulate("--sumocfg " + dir.file("chatty.sumocfg") + " --seed 3 --duration 30 --out " + out.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "") << "stdout of simulate --quiet";
+  EXPECT_EQ(r.err, "") << "stderr of simulate --quiet";
+  // The reports were made (so the test can fail), and went to the log.
+  const std::string log = read_file(out.file("sumo.log"));
+  EXPECT_NE(log.find("DijkstraRouter answered"), std::string::npos) << log;
+  EXPECT_NE(log.find("Statistics"), std::string::npos) << log;
+
+  // A shipped scenario, the same.
+  TempDir shipped;
+  const auto h = simulate("--scenario " + scenario_file("highway") + " --seed 1 --warmup 10 --duration 10 --out " +
+                          shipped.path().string());
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  EXPECT_EQ(h.out, "") << "stdout of simulate --quiet";
+}
+
 }  // namespace
 }  // namespace trajfuse::sim
