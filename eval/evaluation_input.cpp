@@ -59,22 +59,7 @@ std::string for_each_line(const std::string& path, OnLine on_line) {
       throw InputError(path + ":" + std::to_string(line) + ": " + e.what());
     }
   };
-  while (in) {
-    in.read(block.data(), static_cast<std::streamsize>(block.size()));
-    const auto got = static_cast<std::size_t>(in.gcount());
-    if (got == 0) break;
-    std::string_view chunk(block.data(), got);
-    hash.update(chunk);
-    if (line == 0 && carry.empty() && !zstd && has_zstd_magic(chunk)) zstd = std::make_unique<ZstdReader>();
-    if (zstd) {
-      decoded.clear();
-      try {
-        zstd->feed(chunk, decoded);
-      } catch (const InputError& e) {
-        throw InputError(path + ": " + e.what() + " after line " + std::to_string(line));
-      }
-      chunk = decoded;
-    }
+  auto split = [&](std::string_view chunk) {
     std::size_t start = 0;
     for (std::size_t nl = chunk.find('\n'); nl != std::string_view::npos; nl = chunk.find('\n', start)) {
       if (carry.empty()) {
@@ -90,6 +75,30 @@ std::string for_each_line(const std::string& path, OnLine on_line) {
     }
     carry.append(chunk.substr(start));
     too_long(carry);
+  };
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0) break;
+    std::string_view chunk(block.data(), got);
+    hash.update(chunk);
+    if (line == 0 && carry.empty() && !zstd && has_zstd_magic(chunk)) zstd = std::make_unique<ZstdReader>();
+    if (!zstd) {
+      split(chunk);
+      continue;
+    }
+    // Decoded a step at a time (predictor/zstd_stream.hpp): a block of zstd
+    // can stand for gigabytes, which the line limit then stops.
+    std::size_t used = 0;
+    do {
+      decoded.clear();
+      try {
+        used += zstd->feed(chunk.substr(used), decoded);
+      } catch (const InputError& e) {
+        throw InputError(path + ": " + e.what() + " after line " + std::to_string(line));
+      }
+      split(decoded);
+    } while (used < chunk.size() || zstd->more_output());
   }
   if (in.bad()) throw InputError(path + ": read failed");
   if (zstd && !zstd->at_frame_end()) {

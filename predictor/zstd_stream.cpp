@@ -75,17 +75,35 @@ ZstdReader::ZstdReader() : state_(std::make_unique<State>()) {
 
 ZstdReader::~ZstdReader() = default;
 
-void ZstdReader::feed(std::string_view bytes, std::string& out) {
+std::size_t ZstdReader::feed(std::string_view bytes, std::string& out, std::size_t max_out) {
   ZSTD_inBuffer in{bytes.data(), bytes.size(), 0};
+  const std::size_t start = out.size();
   for (;;) {
     ZSTD_outBuffer o{state_->buffer.data(), state_->buffer.size(), 0};
+    const std::size_t taken = in.pos;
     const std::size_t r = ZSTD_decompressStream(state_->dctx, &o, &in);
     if (ZSTD_isError(r)) throw InputError(std::string("damaged zstd data (") + ZSTD_getErrorName(r) + ")");
     out.append(state_->buffer.data(), o.pos);
-    frame_done_ = r == 0;
+    // A call that found nothing to do (empty input after a frame's end)
+    // answers with the next frame's header size: not a frame cut short.
+    if (o.pos > 0 || in.pos > taken) frame_done_ = r == 0;
     // A full output buffer may leave decoded bytes inside zstd: call again.
-    if (in.pos == in.size && o.pos < o.size) break;
+    more_output_ = o.pos == o.size;
+    if (in.pos == in.size && !more_output_) break;
+    if (out.size() - start >= max_out) {
+      // Stopped at the step: zstd may hold input it took but has not decoded.
+      more_output_ = true;
+      break;
+    }
   }
+  total_in_ += in.pos;
+  total_out_ += out.size() - start;
+  if (total_out_ > kZstdExpansionFloorBytes && total_out_ / kMaxZstdExpansion > total_in_) {
+    throw InputError("zstd data expands more than " + std::to_string(kMaxZstdExpansion) + "x (" +
+                     std::to_string(total_in_) + " bytes to over " + std::to_string(total_out_ >> 20) +
+                     " MiB): a decompression bomb, not a samples file (kMaxZstdExpansion)");
+  }
+  return in.pos;
 }
 
 namespace {
@@ -99,17 +117,23 @@ class ZstdStreambuf : public std::streambuf {
   int_type underflow() override {
     if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
     out_.clear();
+    // Decoded one step at a time (ZstdReader::feed), never a whole chunk of
+    // input at once: 64 KiB of zstd can stand for gigabytes.
     while (out_.empty()) {
-      const std::streamsize got = source_->sgetn(in_.data(), static_cast<std::streamsize>(in_.size()));
-      if (got <= 0) {
-        if (!reader_.at_frame_end()) {
-          throw InputError(path_ + ": truncated zstd stream (the file ends inside a compressed frame, after line " +
-                           std::to_string(lines_) + ")");
+      if (in_pos_ == in_len_ && !reader_.more_output()) {
+        const std::streamsize got = source_->sgetn(in_.data(), static_cast<std::streamsize>(in_.size()));
+        if (got <= 0) {
+          if (!reader_.at_frame_end()) {
+            throw InputError(path_ + ": truncated zstd stream (the file ends inside a compressed frame, after line " +
+                             std::to_string(lines_) + ")");
+          }
+          return traits_type::eof();
         }
-        return traits_type::eof();
+        in_pos_ = 0;
+        in_len_ = static_cast<std::size_t>(got);
       }
       try {
-        reader_.feed(std::string_view(in_.data(), static_cast<std::size_t>(got)), out_);
+        in_pos_ += reader_.feed(std::string_view(in_.data() + in_pos_, in_len_ - in_pos_), out_);
       } catch (const InputError& e) {
         throw InputError(path_ + ": " + e.what() + " after line " + std::to_string(lines_));
       }
@@ -123,6 +147,7 @@ class ZstdStreambuf : public std::streambuf {
   std::streambuf* source_;
   std::string path_;
   std::vector<char> in_;
+  std::size_t in_pos_ = 0, in_len_ = 0;  // the part of in_ not yet given to zstd
   std::string out_;
   ZstdReader reader_;
   std::size_t lines_ = 0;  // lines decoded before the current block

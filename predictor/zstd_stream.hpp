@@ -42,6 +42,19 @@ class ZstdWriter {
   std::ostream& out_;
 };
 
+// Limits of the decompressor (docs/validation.md, "Limits"). A few KB of
+// zstd can stand for gigabytes (200 MB of zeros compress to 6 KB, 32,000x):
+// decoding is done in steps of at most kZstdDecodeStepBytes, so that the
+// readers' 64 MiB line limit (predictor/json_io.hpp) bounds the memory, and
+// a stream that expands more than kMaxZstdExpansion times its compressed
+// size, once past kZstdExpansionFloorBytes, is refused as a decompression
+// bomb instead of being read for minutes (the most repetitive samples file
+// measured, 200,000 stationary samples differing only in id and t,
+// compresses 154x at level 3; JSON text of real runs 6x).
+inline constexpr std::size_t kZstdDecodeStepBytes = std::size_t{4} << 20;       // 4 MiB
+inline constexpr std::size_t kMaxZstdExpansion = 2000;                          // decompressed / compressed
+inline constexpr std::size_t kZstdExpansionFloorBytes = std::size_t{256} << 20;  // 256 MiB
+
 class ZstdReader {
  public:
   ZstdReader();
@@ -49,9 +62,15 @@ class ZstdReader {
   ZstdReader(const ZstdReader&) = delete;
   ZstdReader& operator=(const ZstdReader&) = delete;
 
-  // Decompresses `in` and appends the result to `out`. Throws InputError
-  // (text without a file name; the caller adds it) on damaged data.
-  void feed(std::string_view in, std::string& out);
+  // Decompresses from `in`, appending to `out`, until `in` is used up or
+  // about `max_out` bytes were appended (one zstd output block more at
+  // most); returns how many bytes of `in` it consumed. Call again with the
+  // rest of `in` (an empty view once all is consumed) while more_output().
+  // Throws InputError (text without a file name; the caller adds it) on
+  // damaged data or past kMaxZstdExpansion.
+  std::size_t feed(std::string_view in, std::string& out, std::size_t max_out = kZstdDecodeStepBytes);
+  // True when decoded bytes may still wait inside zstd for the input given.
+  bool more_output() const { return more_output_; }
   // True when every frame fed so far is complete: false at the end of the
   // input means the file was cut short.
   bool at_frame_end() const { return frame_done_; }
@@ -60,6 +79,9 @@ class ZstdReader {
   struct State;
   std::unique_ptr<State> state_;
   bool frame_done_ = true;
+  bool more_output_ = false;
+  std::size_t total_in_ = 0;
+  std::size_t total_out_ = 0;
 };
 
 }  // namespace trajfuse
