@@ -32,5 +32,6 @@ void add_merge_command(CLI::App& app, CommandSet& commands);
 void add_stress_command(CLI::App& app, CommandSet& commands);
 void add_closed_loop_command(CLI::App& app, CommandSet& commands);
 void add_export_command(CLI::App& app, CommandSet& commands);
+void add_live_command(CLI::App& app, CommandSet& commands);
 
 }  // namespace trajfuse::cli

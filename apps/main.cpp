@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   cli::add_stress_command(app, commands);
   cli::add_closed_loop_command(app, commands);
   cli::add_export_command(app, commands);
+  cli::add_live_command(app, commands);
 
   try {
     app.parse(argc, argv);

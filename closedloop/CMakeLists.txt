@@ -2,8 +2,8 @@
 # controller and planner, per-tick decision and bookkeeping, run-folder
 # output, oracle truth and fixed point), which the studies read without
 # SUMO; trajfuse_closedloop_sumo is the loop that drives libsumo and the
-# replay built on it.
-set(TRAJFUSE_CLOSEDLOOP_SUMO_SOURCES closed_loop.cpp closed_loop_replay.cpp)
+# replay built on it, and `trajfuse live` (live.cpp, on sim/run.hpp's run).
+set(TRAJFUSE_CLOSEDLOOP_SUMO_SOURCES closed_loop.cpp closed_loop_replay.cpp live.cpp)
 trajfuse_library(trajfuse_closedloop EXCLUDE ${TRAJFUSE_CLOSEDLOOP_SUMO_SOURCES}
   PUBLIC trajfuse_eval trajfuse_scenario)
 if(TRAJFUSE_WITH_SUMO)

@@ -1,6 +1,7 @@
 #include "predictor/fusion_pipeline.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "predictor/errors.hpp"
@@ -120,6 +121,10 @@ void FusionPipeline::run_columns(std::span<const HistoryView> histories, AgentOf
       // before it copies that column's prepared inputs (C_0 is replaced).
       if (j > 0 && agent(col - 1) == a) {
         batch_inputs_[j] = batch_inputs_[j - 1];
+      } else if (time_candidates_) {
+        const auto t0 = std::chrono::steady_clock::now();
+        builder_.prepare(histories[a], batch_inputs_[j]);
+        candidate_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       } else {
         builder_.prepare(histories[a], batch_inputs_[j]);
       }

@@ -54,6 +54,12 @@ class FusionPipeline {
   void fuse_modes(HistoryView history, std::span<const Trajectory> modes, std::span<FusionResult> out,
                   const AgentContext* context = nullptr);
 
+  // When on, fuse_batch and fuse_modes_batch add up the seconds spent making
+  // the EKF candidates (FeatureBuilder::prepare), so that a caller can tell
+  // candidates from the network (trajfuse live's timing.json).
+  void time_candidates(bool on) { time_candidates_ = on; }
+  double candidate_seconds() const { return candidate_seconds_; }
+
   // The candidates, EKF state and frame of the last single-agent fuse() call.
   const FusionInputs& last_inputs() const { return inputs_; }
   const FusionModel& model() const { return model_; }
@@ -76,6 +82,8 @@ class FusionPipeline {
   BatchMatrix<double> features_;
   std::vector<FusionInputs> batch_inputs_;
   BatchMatrix<double> batch_features_;
+  bool time_candidates_ = false;
+  double candidate_seconds_ = 0.0;
 };
 
 }  // namespace trajfuse

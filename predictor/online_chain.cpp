@@ -1,6 +1,7 @@
 #include "predictor/online_chain.hpp"
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <utility>
 
@@ -43,6 +44,9 @@ void weighted_mean_candidate(const CandidateSet& c, int horizon, Trajectory& out
   out.setZero(horizon, 2);
   for (int k = 0; k < kNumModes; ++k) out += c.mode_probs[k] * c.candidates[k];
 }
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 OnlinePrediction::Source source_for(int points, int full) {
   if (points >= full) return OnlinePrediction::Source::full;
@@ -100,6 +104,7 @@ OnlineChain::OnlineChain(OnlineVariant v, const PredictorConfig& config, std::un
                        std::to_string(config_.history) + " and horizon " + std::to_string(config_.horizon));
     }
     fusion_ = std::make_unique<FusionPipeline>(std::move(*fusion));
+    fusion_->time_candidates(true);
   }
 }
 
@@ -119,8 +124,10 @@ void OnlineChain::predict_short(const Sample& agent, OnlinePrediction& out) {
   } else if (h.size() == 2) {
     constant_velocity(h, horizon, out.future);
   } else {
+    const auto t0 = Clock::now();
     generator_.generate(h, candidates_);
     weighted_mean_candidate(candidates_, horizon, out.future);
+    times_.candidates += since(t0);
   }
 }
 
@@ -154,10 +161,13 @@ void OnlineChain::predict(std::span<const Sample> agents, std::vector<OnlinePred
     switch (variant_) {
       case OnlineVariant::none: stand_still(a.history.back(), horizon, o.future); break;
       case OnlineVariant::cv: constant_velocity(a.history, horizon, o.future); break;
-      case OnlineVariant::ekf_mean:
+      case OnlineVariant::ekf_mean: {
+        const auto t0 = Clock::now();
         generator_.generate(a.history, candidates_);
         weighted_mean_candidate(candidates_, horizon, o.future);
+        times_.candidates += since(t0);
         break;
+      }
       default: full_index_.push_back(i); break;  // baseline, fused, external: one call below
     }
   }
@@ -175,11 +185,13 @@ void OnlineChain::run_baseline(std::span<const Sample> agents, std::vector<Onlin
     batch = full_agents_;
   }
   const std::string name = baseline_->name();
+  const auto t_baseline = Clock::now();
   try {
     baseline_->predict(batch, horizon, predictions_);
   } catch (const std::exception& e) {
     fail("baseline predictor '" + name + "' failed: " + e.what());
   }
+  times_.baseline += since(t_baseline);
   if (predictions_.size() != batch.size()) {
     fail("baseline predictor '" + name + "' answered " + std::to_string(predictions_.size()) + " predictions for " +
          std::to_string(batch.size()) + " agents");
@@ -202,6 +214,8 @@ void OnlineChain::run_baseline(std::span<const Sample> agents, std::vector<Onlin
     for (std::size_t j = 0; j < batch.size(); ++j) out[full_index_[j]].future = predictions_[j].most_probable();
     return;
   }
+  const auto t_fusion = Clock::now();
+  const double candidates_before = fusion_->candidate_seconds();
   histories_.resize(batch.size());
   c0_.resize(batch.size());
   fused_.resize(batch.size());
@@ -213,6 +227,10 @@ void OnlineChain::run_baseline(std::span<const Sample> agents, std::vector<Onlin
   }
   fusion_->fuse_batch(histories_, c0_, fused_, contexts_);
   for (std::size_t j = 0; j < batch.size(); ++j) out[full_index_[j]].future = fused_[j].fused;
+  // The candidates made inside the fusion are counted as candidates.
+  const double candidates = fusion_->candidate_seconds() - candidates_before;
+  times_.candidates += candidates;
+  times_.fusion += since(t_fusion) - candidates;
 }
 
 }  // namespace trajfuse

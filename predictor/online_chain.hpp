@@ -47,6 +47,13 @@ struct OnlinePrediction {
 // "full", "ekf_short", "cv_short", "standstill" (the metrics.json keys).
 std::string to_string(OnlinePrediction::Source s);
 
+// Seconds spent per stage by predict() since the last reset_times(): the
+// baseline predictor's call, the EKF candidates (ekf_mean, the short
+// histories, and inside the fusion), the fusion network and weighting.
+struct OnlineChainTimes {
+  double baseline = 0.0, candidates = 0.0, fusion = 0.0;
+};
+
 // Not thread-safe (it owns scratch buffers and the predictor): one per thread.
 class OnlineChain {
  public:
@@ -67,6 +74,9 @@ class OnlineChain {
   // answers out of contract. Reuses its buffers: in steady state (same
   // agents) no allocation besides what the baseline predictor does itself.
   void predict(std::span<const Sample> agents, std::vector<OnlinePrediction>& out);
+
+  const OnlineChainTimes& times() const { return times_; }
+  void reset_times() { times_ = {}; }
 
   OnlineVariant variant() const { return variant_; }
   const PredictorConfig& config() const { return config_; }
@@ -90,6 +100,7 @@ class OnlineChain {
   std::vector<const Trajectory*> c0_;
   std::vector<FusionResult> fused_;
   std::vector<AgentContext> contexts_;  // neighbours for the extended fusion variant
+  OnlineChainTimes times_;
 };
 
 }  // namespace trajfuse

@@ -124,6 +124,11 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   EgoSpeedDriver ego_speed(s, options.seed);  // ego.speed_profile; inactive without one
   std::set<std::pair<std::string, std::string>> collided;
   std::int64_t next_progress = r.begin_ms;
+  recorder.keep_last(options.keep_last);
+  const bool subscribing = options.state_read == StateRead::subscriptions;
+  StateSubscriptions subscriptions;
+  std::vector<VehicleState> states;
+  const VehicleInfoReader info = [&session](const std::string& id) { return read_vehicle_info(session, id); };
 
   using libsumo::Simulation;
   using libsumo::Vehicle;
@@ -146,8 +151,19 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
       r.teleports += teleported.size();
       for (const auto& id : teleported) recorder.mark_gap(id);
       stressors.on_removed(teleported);
-      stressors.on_removed(Simulation::getArrivedIDList());
+      const auto arrived = Simulation::getArrivedIDList();
+      stressors.on_removed(arrived);
+      if (options.keep_last > 0) {
+        for (const auto& id : arrived) recorder.drop(id);
+      }
     });
+    if (subscribing) {
+      const auto sub_start = Clock::now();
+      const double sub_cpu = thread_cpu_seconds();
+      subscriptions.subscribe(session, session.call("", "listing departures", [] { return Simulation::getDepartedIDList(); }));
+      r.record_cpu_seconds += thread_cpu_seconds() - sub_cpu;
+      r.record_seconds += std::chrono::duration<double>(Clock::now() - sub_start).count();
+    }
     ego_speed.update(session, t, step_ms);
     if (s.family == Family::kSumo) {
       // Existing scenarios get their driver parameters vehicle by vehicle.
@@ -158,9 +174,16 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
       if (recorder.is_tick(t)) {
         const auto record_start = Clock::now();
         const double record_cpu = thread_cpu_seconds();
-        recorder.record(session, t, session.call("", "listing vehicles", [] { return Vehicle::getIDList(); }));
+        const auto ids = session.call("", "listing vehicles", [] { return Vehicle::getIDList(); });
+        if (subscribing) {
+          subscriptions.read(session, ids, states);
+          recorder.record_states(t, states, info);
+        } else {
+          recorder.record(session, t, ids);
+        }
         r.record_cpu_seconds += thread_cpu_seconds() - record_cpu;
         r.record_seconds += std::chrono::duration<double>(Clock::now() - record_start).count();
+        if (options.on_tick) options.on_tick({t, &recorder, &ids, &r.lanes, r.sumo_step_seconds, r.record_seconds});
       }
     }
     if (options.progress && t >= next_progress) {

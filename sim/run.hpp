@@ -11,6 +11,8 @@
 #include "formats/tracks_csv.hpp"
 #include "scenario/compiler.hpp"
 #include "sim/lane_graph.hpp"
+#include "sim/recorder.hpp"
+#include "sim/vehicle_states.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/session.hpp"
 #include "scenario/sim_config.hpp"
@@ -23,11 +25,29 @@ struct RunProgress {
   std::size_t vehicles = 0;
 };
 
+// What a run hands `RunOptions::on_tick` at every recording tick (trajfuse
+// live): the recorder just updated, the vehicles on the road, and the
+// stages' seconds so far (wall clock, cumulative).
+struct RunTick {
+  std::int64_t t_ms = 0;
+  const Recorder* recorder = nullptr;
+  const std::vector<std::string>* ids = nullptr;
+  const LaneGraph* lanes = nullptr;
+  double sumo_step_seconds = 0.0;
+  double record_seconds = 0.0;  // state read, subscriptions included
+};
+
 struct RunOptions {
   std::uint64_t seed = 0;
   std::string cache_dir;  // default_cache_dir() when empty
   std::string log_path;   // SUMO's message log; none when empty
   std::function<void(const RunProgress&)> progress;  // called about once per simulated second
+  // trajfuse live: called after recording each tick; the recorder keeps only
+  // the last `keep_last` points of each track (0: all, as simulate needs);
+  // the states are read by getters or subscriptions (sim/vehicle_states.hpp).
+  std::function<void(const RunTick&)> on_tick;
+  std::size_t keep_last = 0;
+  StateRead state_read = StateRead::getters;
 };
 
 struct RunResult {

@@ -32,25 +32,6 @@ constexpr const char* kCompactSamples = "samples.jsonl.zst";
 constexpr const char* kTiming = "timing.json";
 constexpr const char* kSumoLog = "sumo.log";
 
-Json input_files_json(const SumoInputs& in) {
-  Json j = Json::object();
-  if (!in.cache_key.empty()) {
-    j["compiled"] = in.cache_key;
-    return j;
-  }
-  auto entry = [](const std::string& path) {
-    return Json{{"file", fs::path(path).filename().string()}, {"sha256", sha256_file(path)}};
-  };
-  if (!in.config.empty()) j["config"] = entry(in.config);
-  if (!in.net.empty()) j["net"] = entry(in.net);
-  Json routes = Json::array(), additional = Json::array();
-  for (const auto& r : in.routes) routes.push_back(entry(r));
-  for (const auto& a : in.additional) additional.push_back(entry(a));
-  j["routes"] = routes;
-  j["additional"] = additional;
-  return j;
-}
-
 // The lane graph as the windows' map, keeping the cuts of its last answer:
 // build_windows asks for the map of a sample just before it emits that
 // sample, so the sink finds that sample's cuts here. The compact writer
@@ -71,13 +52,34 @@ class CutRecordingMap : public MapProvider {
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-std::string hostname() {
+}  // namespace
+
+nlohmann::ordered_json sumo_inputs_json(const SumoInputs& in) {
+  Json j = Json::object();
+  if (!in.cache_key.empty()) {
+    j["compiled"] = in.cache_key;
+    return j;
+  }
+  auto entry = [](const std::string& path) {
+    return Json{{"file", fs::path(path).filename().string()}, {"sha256", sha256_file(path)}};
+  };
+  if (!in.config.empty()) j["config"] = entry(in.config);
+  if (!in.net.empty()) j["net"] = entry(in.net);
+  Json routes = Json::array(), additional = Json::array();
+  for (const auto& r : in.routes) routes.push_back(entry(r));
+  for (const auto& a : in.additional) additional.push_back(entry(a));
+  j["routes"] = routes;
+  j["additional"] = additional;
+  return j;
+}
+
+std::string host_name() {
   char buf[256] = {0};
   if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
   return buf;
 }
 
-std::string utc_now() {
+std::string utc_timestamp() {
   const std::time_t now = std::time(nullptr);
   char buf[32];
   std::tm tm{};
@@ -85,8 +87,6 @@ std::string utc_now() {
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
-
-}  // namespace
 
 SimulateSummary simulate(const SimulateRequest& req) {
   const auto t0 = Clock::now();
@@ -190,8 +190,8 @@ SimulateSummary simulate(const SimulateRequest& req) {
   timing["vehicle_steps_per_second"] =
       run.simulate_seconds > 0 ? static_cast<double>(run.vehicle_steps) / run.simulate_seconds : 0.0;
   timing["compiled_scenario_reused"] = run.inputs.reused;
-  timing["host"] = hostname();
-  timing["finished_at"] = utc_now();
+  timing["host"] = host_name();
+  timing["finished_at"] = utc_timestamp();
   write_text_file_atomic((out / kTiming).string(), timing.dump(2) + "\n");
 
   Json m;
@@ -199,7 +199,7 @@ SimulateSummary simulate(const SimulateRequest& req) {
   m["scenario"] = {{"name", s.name}, {"family", family_name(s.family)}, {"file", s.file}};
   m["seed"] = req.seed;
   m["seeds"] = {{"sumo", req.seed}, {"stressors", req.seed}, {"perception", req.seed}};
-  m["sumo"] = {{"version", run.sumo_version}, {"options", run.sumo_options}, {"inputs", input_files_json(run.inputs)}};
+  m["sumo"] = {{"version", run.sumo_version}, {"options", run.sumo_options}, {"inputs", sumo_inputs_json(run.inputs)}};
   m["provenance"] = {{"trajfuse_version", kVersion},
                      {"git_commit", kGitCommit},
                      {"build_type", kBuildType},

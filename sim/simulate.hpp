@@ -43,4 +43,11 @@ struct SimulateSummary {
 
 SimulateSummary simulate(const SimulateRequest& request);
 
+// Shared with trajfuse live (closedloop/live.hpp): the manifest's
+// "sumo.inputs" (file names and SHA-256, or the compiled scenario's key),
+// and timing.json's host and finishing time.
+nlohmann::ordered_json sumo_inputs_json(const SumoInputs& in);
+std::string host_name();
+std::string utc_timestamp();
+
 }  // namespace trajfuse::sim

@@ -1,0 +1,298 @@
+#include "closedloop/live.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "common/hash.hpp"
+#include "predictor/checkpoint.hpp"
+#include "predictor/errors.hpp"
+#include "predictor/json_io.hpp"
+#include "predictor/staged_folder.hpp"
+#include "predictor/version.hpp"
+#include "sim/simulate.hpp"
+
+namespace trajfuse::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kManifest = "manifest.json";
+constexpr const char* kPredictions = "predictions.jsonl.zst";
+constexpr const char* kWarnings = "warnings.csv";
+constexpr const char* kSummary = "summary.json";
+constexpr const char* kTiming = "timing.json";
+constexpr const char* kSumoLog = "sumo.log";
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// One tick's row of timing.json (seconds) and counts.
+struct TickRow {
+  double t = 0.0;
+  std::size_t present = 0, predicted = 0, warnings = 0;
+  double sumo_step = 0.0, state_read = 0.0;
+  LiveStageSeconds stages;
+  double all() const {
+    return sumo_step + state_read + stages.chain() + stages.warnings + stages.output;
+  }
+};
+
+const std::vector<std::string> kStageNames = {"sumo_step", "state_read", "context", "baseline", "candidates",
+                                              "fusion",    "warnings",   "output",  "all"};
+
+double stage_of(const TickRow& r, std::size_t k) {
+  const double v[] = {r.sumo_step,          r.state_read,      r.stages.context,
+                      r.stages.baseline,    r.stages.candidates, r.stages.fusion,
+                      r.stages.warnings,    r.stages.output,   r.all()};
+  return v[k];
+}
+
+// Nearest-rank p95 of `v` (sorted here).
+double p95(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size())));
+  return v[std::max<std::size_t>(rank, 1) - 1];
+}
+
+Json timing_json(const std::vector<TickRow>& rows, std::size_t predictions, const LiveRequest& req) {
+  Json stages = Json::object();
+  for (std::size_t k = 0; k < kStageNames.size(); ++k) {
+    std::vector<double> v;
+    double total = 0.0;
+    for (const auto& r : rows) {
+      v.push_back(stage_of(r, k));
+      total += v.back();
+    }
+    stages[kStageNames[k]] = {{"total_s", total},
+                              {"mean_ms", rows.empty() ? 0.0 : 1e3 * total / static_cast<double>(rows.size())},
+                              {"p95_ms", 1e3 * p95(v)}};
+  }
+  double chain = 0.0, all = 0.0;
+  std::size_t real_time = 0;
+  for (const auto& r : rows) {
+    chain += r.stages.chain();
+    all += r.all();
+    if (r.all() <= req.sim.windows.dt) ++real_time;
+  }
+  Json t;
+  t["format"] = kLiveTimingFormat;
+  t["state_read"] = to_string(req.state_read);
+  t["stages"] = stages;
+  // The prediction chain: context build + baseline + candidates + fusion.
+  t["chain_us_per_prediction"] = predictions ? 1e6 * chain / static_cast<double>(predictions) : 0.0;
+  t["all_stages_us_per_prediction"] = predictions ? 1e6 * all / static_cast<double>(predictions) : 0.0;
+  t["ticks_within_real_time"] = real_time;  // all stages <= the tick (dt) of wall time
+  Json columns = {"t", "present", "predicted", "warnings"};
+  for (const auto& n : kStageNames) columns.push_back(n + "_ms");
+  Json table = Json::array();
+  for (const auto& r : rows) {
+    Json row = {r.t, r.present, r.predicted, r.warnings};
+    for (std::size_t k = 0; k < kStageNames.size(); ++k) row.push_back(1e3 * stage_of(r, k));
+    table.push_back(std::move(row));
+  }
+  t["per_tick"] = {{"columns", columns}, {"rows", table}};
+  t["host"] = host_name();
+  t["finished_at"] = utc_timestamp();
+  return t;
+}
+
+Json summary_json(const std::vector<TickRow>& rows, std::size_t predictions, std::size_t warnings) {
+  auto stats = [&](auto field) {
+    if (rows.empty()) return Json{{"min", 0}, {"mean", 0.0}, {"max", 0}};
+    std::size_t lo = field(rows.front()), hi = lo, sum = 0;
+    for (const auto& r : rows) {
+      lo = std::min(lo, field(r));
+      hi = std::max(hi, field(r));
+      sum += field(r);
+    }
+    return Json{{"min", lo}, {"mean", static_cast<double>(sum) / static_cast<double>(rows.size())}, {"max", hi}};
+  };
+  Json s;
+  s["format"] = kLiveSummaryFormat;
+  s["ticks"] = rows.size();
+  s["first_tick"] = rows.empty() ? Json(nullptr) : Json(rows.front().t);
+  s["last_tick"] = rows.empty() ? Json(nullptr) : Json(rows.back().t);
+  s["vehicles_per_tick"] = stats([](const TickRow& r) { return r.present; });
+  s["predicted_per_tick"] = stats([](const TickRow& r) { return r.predicted; });
+  s["predictions"] = predictions;
+  s["warnings"] = warnings;
+  return s;
+}
+
+// What live sees of the recorder at a tick: the current piece of every
+// vehicle on the road, copied (only the last points are kept, recorder.hpp).
+void gather_tracks(const RunTick& rt, TrackSet& tracks, std::vector<std::string>& vehicles) {
+  tracks.clear();
+  vehicles.clear();
+  for (const auto& id : *rt.ids) {
+    const Track* t = rt.recorder->current_track(id);
+    if (t == nullptr || t->points.empty() || t->points.back().t_ms != rt.t_ms) continue;
+    tracks.push_back(*t);
+    vehicles.push_back(id);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<OnlineChain> make_live_chain(const LiveRequest& r) {
+  if (r.variant == OnlineVariant::oracle || r.variant == OnlineVariant::external) {
+    throw InputError("--predictor " + to_string(r.variant) +
+                     " is not for live (use --baseline external for an external baseline)");
+  }
+  std::unique_ptr<Predictor> baseline;
+  std::optional<FusionModel> fusion;
+  if (r.variant == OnlineVariant::baseline || r.variant == OnlineVariant::fused) {
+    BaselineOptions b = r.baseline_options;
+    b.external.dt = r.predictor.dt;
+    b.external.history = r.predictor.history;
+    if (r.baseline == "context_net" && b.checkpoint.empty()) {
+      throw InputError("--baseline context_net needs a checkpoint (--baseline-checkpoint)");
+    }
+    baseline = make_predictor(r.baseline, b);
+  }
+  if (r.variant == OnlineVariant::fused) {
+    if (r.fusion_checkpoint.empty()) {
+      throw InputError("--predictor fused needs a fusion checkpoint (--fusion-checkpoint; trajfuse train-fusion "
+                       "makes one, none is shipped), or choose --predictor baseline, ekf_mean or cv");
+    }
+    fusion = load_checkpoint(r.fusion_checkpoint);
+  }
+  return std::make_unique<OnlineChain>(r.variant, r.predictor, std::move(baseline), std::move(fusion));
+}
+
+LiveSummary run_live(const LiveRequest& req) {
+  const auto t0 = Clock::now();
+  StagedFolder staged(req.out_dir);  // the output folder is checked before any work
+  const fs::path out(staged.path());
+  std::unique_ptr<OnlineChain> chain = make_live_chain(req);
+  WindowConfig windows = req.sim.windows;
+  windows.history = req.predictor.history;
+  WindowContext context;
+  context.seed = req.seed;
+  context.perception = req.scenario.perception;
+  LiveTicker ticker(std::move(chain), windows, context, req.config.warnings, req.selection);
+
+  AtomicFileWriter predictions_file((out / kPredictions).string());
+  const Json header = {{"variant", to_string(req.variant)},
+                       {"baseline", req.variant == OnlineVariant::baseline || req.variant == OnlineVariant::fused
+                                        ? Json(req.baseline) : Json(nullptr)},
+                       {"dt", req.predictor.dt},
+                       {"horizon", req.predictor.horizon},
+                       {"frame", "world"}};
+  LivePredictionWriter writer(predictions_file.stream(), header);
+  std::string warnings_csv = "t,ego,other,predicted_step,distance\n";
+  std::vector<TickRow> rows;
+  std::size_t warnings = 0;
+  TrackSet tracks;
+  std::vector<std::string> vehicles;
+  double last_sumo = 0.0, last_read = 0.0;
+
+  RunOptions ro;
+  ro.seed = req.seed;
+  ro.cache_dir = req.cache_dir;
+  ro.log_path = (out / kSumoLog).string();
+  ro.progress = req.progress;
+  ro.state_read = req.state_read;
+  // The history, the neighbours' histories and the perception latency, plus one.
+  const auto latency_ticks = static_cast<std::size_t>(std::ceil(req.scenario.perception.latency / windows.dt));
+  ro.keep_last = static_cast<std::size_t>(std::max(windows.history, windows.neighbor_history)) + latency_ticks + 1;
+  ro.on_tick = [&](const RunTick& rt) {
+    TickRow row;
+    row.t = static_cast<double>(rt.t_ms) / 1000.0;
+    row.sumo_step = rt.sumo_step_seconds - last_sumo;
+    row.state_read = rt.record_seconds - last_read;
+    last_sumo = rt.sumo_step_seconds;
+    last_read = rt.record_seconds;
+    ticker.set_map(rt.lanes);  // the run's lane graph, built when SUMO started
+    const auto g0 = Clock::now();
+    gather_tracks(rt, tracks, vehicles);
+    const double gather = since(g0);
+    const LiveTickOutput& tick = ticker.tick(rt.t_ms, tracks, vehicles);
+    row.stages = tick.seconds;
+    row.stages.context += gather;
+    const auto w0 = Clock::now();
+    writer.write(tick);
+    for (const auto& w : tick.warnings) {
+      warnings_csv += format_double(row.t) + "," + w.ego + "," + w.other + "," + std::to_string(w.predicted_step) +
+                      "," + format_double(w.distance) + "\n";
+    }
+    row.stages.output = since(w0);
+    row.present = tick.present;
+    row.predicted = tick.predictions.size();
+    row.warnings = tick.warnings.size();
+    warnings += tick.warnings.size();
+    rows.push_back(row);
+  };
+  RunResult run = run_scenario(req.scenario, req.sim, ro);
+  writer.finish();
+  predictions_file.commit();
+  write_text_file_atomic((out / kWarnings).string(), warnings_csv);
+
+  LiveSummary summary;
+  summary.ticks = rows.size();
+  summary.predictions = writer.records();
+  summary.warnings = warnings;
+  for (const auto& r : rows) summary.max_vehicles = std::max(summary.max_vehicles, r.present);
+
+  write_text_file_atomic((out / kSummary).string(), summary_json(rows, summary.predictions, warnings).dump(2) + "\n");
+  Json timing = timing_json(rows, summary.predictions, req);
+  timing["wall_seconds"] = {{"compile", run.compile_seconds}, {"simulate_and_predict", run.simulate_seconds},
+                            {"total", since(t0)}};
+  write_text_file_atomic((out / kTiming).string(), timing.dump(2) + "\n");
+
+  const Json scenario_json = scenario_to_json(req.scenario);
+  const Json sim_json = sim_config_to_json(req.sim);
+  const Json config_json = closed_loop_config_to_json(req.config);
+  const Json predictor_json = predictor_config_to_json(req.predictor);
+  const Json resolved = {{"scenario", scenario_json}, {"sim", sim_json}, {"closed_loop", config_json},
+                         {"predictor", predictor_json}};
+  Json m;
+  m["format"] = kLiveFormat;
+  m["scenario"] = {{"name", req.scenario.name}, {"family", family_name(req.scenario.family)}, {"file", req.scenario.file}};
+  m["seed"] = req.seed;
+  m["seeds"] = {{"sumo", req.seed}, {"stressors", req.seed}, {"perception", req.seed}};
+  m["sumo"] = {{"version", run.sumo_version}, {"options", run.sumo_options}, {"inputs", sumo_inputs_json(run.inputs)}};
+  m["provenance"] = {{"trajfuse_version", kVersion},
+                     {"git_commit", kGitCommit},
+                     {"build_type", kBuildType},
+                     {"config_hash", sha256_hex(dump_json(resolved))},
+                     {"config_file", req.config_file},
+                     {"sim_config_file", req.sim_config_file},
+                     {"predictor_config_file", req.predictor_config_file},
+                     {"baseline_config_file", req.baseline_config_file}};
+  m["predictor"] = {{"variant", to_string(req.variant)},
+                    {"baseline", header["baseline"]},
+                    {"baseline_checkpoint_sha256", req.baseline_options.checkpoint.empty()
+                                                       ? Json(nullptr) : Json(sha256_file(req.baseline_options.checkpoint))},
+                    {"fusion_checkpoint_sha256",
+                     req.fusion_checkpoint.empty() ? Json(nullptr) : Json(sha256_file(req.fusion_checkpoint))}};
+  m["selection"] = req.selection.egos.empty()
+                       ? Json{{"egos", Json::array()}, {"radius", nullptr}}
+                       : Json{{"egos", req.selection.egos}, {"radius", req.selection.radius}};
+  m["time"] = {{"begin", static_cast<double>(run.begin_ms) / 1000.0},
+               {"record_start", static_cast<double>(run.record_start_ms) / 1000.0},
+               {"end", static_cast<double>(run.end_ms) / 1000.0},
+               {"ended_early", run.ended_early}};
+  m["files"] = {{"predictions", {{"path", kPredictions}, {"format", kLivePredictionsFormat}, {"count", summary.predictions}}},
+                {"warnings", {{"path", kWarnings}, {"count", warnings}}},
+                {"summary", kSummary},
+                {"timing", kTiming},
+                {"sumo_log", kSumoLog}};
+  m["counts"] = {{"ticks", summary.ticks}, {"predictions", summary.predictions}, {"warnings", warnings},
+                 {"vehicles", run.vehicles}, {"teleports", run.teleports}, {"collisions", run.collisions}};
+  m["resolved"] = resolved;
+  write_text_file_atomic((out / kManifest).string(), m.dump(2) + "\n");
+  staged.commit({kPredictions, kWarnings, kSummary, kTiming, kSumoLog}, kManifest);
+  summary.wall_seconds = since(t0);
+  return summary;
+}
+
+}  // namespace trajfuse::sim
