@@ -10,6 +10,9 @@ foreach(src ${TRAJFUSE_BENCH_SOURCES})
   if(TRAJFUSE_WITH_SUMO AND name MATCHES "^bench_sim")
     target_link_libraries(${name} PRIVATE trajfuse_sim)
   endif()
+  if(name MATCHES "^bench_live")
+    target_link_libraries(${name} PRIVATE trajfuse_closedloop)
+  endif()
   target_compile_definitions(${name} PRIVATE TRAJFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRAJFUSE_CLI="$<TARGET_FILE:trajfuse>")
   # One file each: the programs share one precompiled header instead of one each.

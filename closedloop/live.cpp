@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "common/cpu_time.hpp"
 #include "common/hash.hpp"
 #include "predictor/checkpoint.hpp"
 #include "predictor/errors.hpp"
@@ -39,6 +40,9 @@ struct TickRow {
   std::size_t present = 0, predicted = 0, warnings = 0;
   double sumo_step = 0.0, state_read = 0.0;
   LiveStageSeconds stages;
+  // CPU seconds of this thread: SUMO's steps, the state read, the
+  // prediction (context, chain, warnings) and the output.
+  double cpu_sumo = 0.0, cpu_read = 0.0, cpu_predict = 0.0, cpu_output = 0.0;
   double all() const {
     return sumo_step + state_read + stages.chain() + stages.warnings + stages.output;
   }
@@ -90,12 +94,29 @@ Json timing_json(const std::vector<TickRow>& rows, std::size_t predictions, cons
   t["chain_us_per_prediction"] = predictions ? 1e6 * chain / static_cast<double>(predictions) : 0.0;
   t["all_stages_us_per_prediction"] = predictions ? 1e6 * all / static_cast<double>(predictions) : 0.0;
   t["ticks_within_real_time"] = real_time;  // all stages <= the tick (dt) of wall time
+  // On a shared machine the wall times include waiting for a core: the CPU
+  // seconds of the same work are the steadier figure.
+  double cs = 0, cr = 0, cp = 0, co = 0;
+  std::vector<double> per_tick_cpu;
+  for (const auto& r : rows) {
+    cs += r.cpu_sumo;
+    cr += r.cpu_read;
+    cp += r.cpu_predict;
+    co += r.cpu_output;
+    per_tick_cpu.push_back(r.cpu_sumo + r.cpu_read + r.cpu_predict + r.cpu_output);
+  }
+  t["cpu_seconds"] = {{"sumo_step", cs}, {"state_read", cr}, {"predict", cp}, {"output", co},
+                      {"all", cs + cr + cp + co},
+                      {"all_p95_ms", 1e3 * p95(per_tick_cpu)},
+                      {"predict_us_per_prediction", predictions ? 1e6 * cp / static_cast<double>(predictions) : 0.0}};
   Json columns = {"t", "present", "predicted", "warnings"};
   for (const auto& n : kStageNames) columns.push_back(n + "_ms");
+  for (const char* n : {"cpu_sumo_step_ms", "cpu_state_read_ms", "cpu_predict_ms", "cpu_output_ms"}) columns.push_back(n);
   Json table = Json::array();
   for (const auto& r : rows) {
     Json row = {r.t, r.present, r.predicted, r.warnings};
     for (std::size_t k = 0; k < kStageNames.size(); ++k) row.push_back(1e3 * stage_of(r, k));
+    for (const double c : {r.cpu_sumo, r.cpu_read, r.cpu_predict, r.cpu_output}) row.push_back(1e3 * c);
     table.push_back(std::move(row));
   }
   t["per_tick"] = {{"columns", columns}, {"rows", table}};
@@ -138,6 +159,52 @@ void gather_tracks(const RunTick& rt, TrackSet& tracks, std::vector<std::string>
     tracks.push_back(*t);
     vehicles.push_back(id);
   }
+}
+
+// manifest.json: what ran (scenario, seeds, SUMO, configs, models) and what it gave.
+Json manifest_json(const LiveRequest& req, const RunResult& run, const LiveSummary& summary, const Json& baseline) {
+  const Json scenario_json = scenario_to_json(req.scenario);
+  const Json sim_json = sim_config_to_json(req.sim);
+  const Json config_json = closed_loop_config_to_json(req.config);
+  const Json predictor_json = predictor_config_to_json(req.predictor);
+  const Json resolved = {{"scenario", scenario_json}, {"sim", sim_json}, {"closed_loop", config_json},
+                         {"predictor", predictor_json}};
+  Json m;
+  m["format"] = kLiveFormat;
+  m["scenario"] = {{"name", req.scenario.name}, {"family", family_name(req.scenario.family)}, {"file", req.scenario.file}};
+  m["seed"] = req.seed;
+  m["seeds"] = {{"sumo", req.seed}, {"stressors", req.seed}, {"perception", req.seed}};
+  m["sumo"] = {{"version", run.sumo_version}, {"options", run.sumo_options}, {"inputs", sumo_inputs_json(run.inputs)}};
+  m["provenance"] = {{"trajfuse_version", kVersion},
+                     {"git_commit", kGitCommit},
+                     {"build_type", kBuildType},
+                     {"config_hash", sha256_hex(dump_json(resolved))},
+                     {"config_file", req.config_file},
+                     {"sim_config_file", req.sim_config_file},
+                     {"predictor_config_file", req.predictor_config_file},
+                     {"baseline_config_file", req.baseline_config_file}};
+  m["predictor"] = {{"variant", to_string(req.variant)},
+                    {"baseline", baseline},
+                    {"baseline_checkpoint_sha256", req.baseline_options.checkpoint.empty()
+                                                       ? Json(nullptr) : Json(sha256_file(req.baseline_options.checkpoint))},
+                    {"fusion_checkpoint_sha256",
+                     req.fusion_checkpoint.empty() ? Json(nullptr) : Json(sha256_file(req.fusion_checkpoint))}};
+  m["selection"] = req.selection.egos.empty()
+                       ? Json{{"egos", Json::array()}, {"radius", nullptr}}
+                       : Json{{"egos", req.selection.egos}, {"radius", req.selection.radius}};
+  m["time"] = {{"begin", static_cast<double>(run.begin_ms) / 1000.0},
+               {"record_start", static_cast<double>(run.record_start_ms) / 1000.0},
+               {"end", static_cast<double>(run.end_ms) / 1000.0},
+               {"ended_early", run.ended_early}};
+  m["files"] = {{"predictions", {{"path", kPredictions}, {"format", kLivePredictionsFormat}, {"count", summary.predictions}}},
+                {"warnings", {{"path", kWarnings}, {"count", summary.warnings}}},
+                {"summary", kSummary},
+                {"timing", kTiming},
+                {"sumo_log", kSumoLog}};
+  m["counts"] = {{"ticks", summary.ticks}, {"predictions", summary.predictions}, {"warnings", summary.warnings},
+                 {"vehicles", run.vehicles}, {"teleports", run.teleports}, {"collisions", run.collisions}};
+  m["resolved"] = resolved;
+  return m;
 }
 
 }  // namespace
@@ -193,7 +260,7 @@ LiveSummary run_live(const LiveRequest& req) {
   std::size_t warnings = 0;
   TrackSet tracks;
   std::vector<std::string> vehicles;
-  double last_sumo = 0.0, last_read = 0.0;
+  double last_sumo = 0.0, last_read = 0.0, last_sumo_cpu = 0.0, last_read_cpu = 0.0;
 
   RunOptions ro;
   ro.seed = req.seed;
@@ -209,8 +276,13 @@ LiveSummary run_live(const LiveRequest& req) {
     row.t = static_cast<double>(rt.t_ms) / 1000.0;
     row.sumo_step = rt.sumo_step_seconds - last_sumo;
     row.state_read = rt.record_seconds - last_read;
+    row.cpu_sumo = rt.sumo_step_cpu_seconds - last_sumo_cpu;
+    row.cpu_read = rt.record_cpu_seconds - last_read_cpu;
     last_sumo = rt.sumo_step_seconds;
     last_read = rt.record_seconds;
+    last_sumo_cpu = rt.sumo_step_cpu_seconds;
+    last_read_cpu = rt.record_cpu_seconds;
+    const double c0 = thread_cpu_seconds();
     ticker.set_map(rt.lanes);  // the run's lane graph, built when SUMO started
     const auto g0 = Clock::now();
     gather_tracks(rt, tracks, vehicles);
@@ -218,6 +290,8 @@ LiveSummary run_live(const LiveRequest& req) {
     const LiveTickOutput& tick = ticker.tick(rt.t_ms, tracks, vehicles);
     row.stages = tick.seconds;
     row.stages.context += gather;
+    const double c1 = thread_cpu_seconds();
+    row.cpu_predict = c1 - c0;
     const auto w0 = Clock::now();
     writer.write(tick);
     for (const auto& w : tick.warnings) {
@@ -225,6 +299,7 @@ LiveSummary run_live(const LiveRequest& req) {
                       "," + format_double(w.distance) + "\n";
     }
     row.stages.output = since(w0);
+    row.cpu_output = thread_cpu_seconds() - c1;
     row.present = tick.present;
     row.predicted = tick.predictions.size();
     row.warnings = tick.warnings.size();
@@ -248,47 +323,7 @@ LiveSummary run_live(const LiveRequest& req) {
                             {"total", since(t0)}};
   write_text_file_atomic((out / kTiming).string(), timing.dump(2) + "\n");
 
-  const Json scenario_json = scenario_to_json(req.scenario);
-  const Json sim_json = sim_config_to_json(req.sim);
-  const Json config_json = closed_loop_config_to_json(req.config);
-  const Json predictor_json = predictor_config_to_json(req.predictor);
-  const Json resolved = {{"scenario", scenario_json}, {"sim", sim_json}, {"closed_loop", config_json},
-                         {"predictor", predictor_json}};
-  Json m;
-  m["format"] = kLiveFormat;
-  m["scenario"] = {{"name", req.scenario.name}, {"family", family_name(req.scenario.family)}, {"file", req.scenario.file}};
-  m["seed"] = req.seed;
-  m["seeds"] = {{"sumo", req.seed}, {"stressors", req.seed}, {"perception", req.seed}};
-  m["sumo"] = {{"version", run.sumo_version}, {"options", run.sumo_options}, {"inputs", sumo_inputs_json(run.inputs)}};
-  m["provenance"] = {{"trajfuse_version", kVersion},
-                     {"git_commit", kGitCommit},
-                     {"build_type", kBuildType},
-                     {"config_hash", sha256_hex(dump_json(resolved))},
-                     {"config_file", req.config_file},
-                     {"sim_config_file", req.sim_config_file},
-                     {"predictor_config_file", req.predictor_config_file},
-                     {"baseline_config_file", req.baseline_config_file}};
-  m["predictor"] = {{"variant", to_string(req.variant)},
-                    {"baseline", header["baseline"]},
-                    {"baseline_checkpoint_sha256", req.baseline_options.checkpoint.empty()
-                                                       ? Json(nullptr) : Json(sha256_file(req.baseline_options.checkpoint))},
-                    {"fusion_checkpoint_sha256",
-                     req.fusion_checkpoint.empty() ? Json(nullptr) : Json(sha256_file(req.fusion_checkpoint))}};
-  m["selection"] = req.selection.egos.empty()
-                       ? Json{{"egos", Json::array()}, {"radius", nullptr}}
-                       : Json{{"egos", req.selection.egos}, {"radius", req.selection.radius}};
-  m["time"] = {{"begin", static_cast<double>(run.begin_ms) / 1000.0},
-               {"record_start", static_cast<double>(run.record_start_ms) / 1000.0},
-               {"end", static_cast<double>(run.end_ms) / 1000.0},
-               {"ended_early", run.ended_early}};
-  m["files"] = {{"predictions", {{"path", kPredictions}, {"format", kLivePredictionsFormat}, {"count", summary.predictions}}},
-                {"warnings", {{"path", kWarnings}, {"count", warnings}}},
-                {"summary", kSummary},
-                {"timing", kTiming},
-                {"sumo_log", kSumoLog}};
-  m["counts"] = {{"ticks", summary.ticks}, {"predictions", summary.predictions}, {"warnings", warnings},
-                 {"vehicles", run.vehicles}, {"teleports", run.teleports}, {"collisions", run.collisions}};
-  m["resolved"] = resolved;
+  const Json m = manifest_json(req, run, summary, header["baseline"]);
   write_text_file_atomic((out / kManifest).string(), m.dump(2) + "\n");
   staged.commit({kPredictions, kWarnings, kSummary, kTiming, kSumoLog}, kManifest);
   summary.wall_seconds = since(t0);

@@ -183,7 +183,8 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
         }
         r.record_cpu_seconds += thread_cpu_seconds() - record_cpu;
         r.record_seconds += std::chrono::duration<double>(Clock::now() - record_start).count();
-        if (options.on_tick) options.on_tick({t, &recorder, &ids, &r.lanes, r.sumo_step_seconds, r.record_seconds});
+        if (options.on_tick) options.on_tick({t, &recorder, &ids, &r.lanes, r.sumo_step_seconds, r.record_seconds,
+                                          r.sumo_step_cpu_seconds, r.record_cpu_seconds});
       }
     }
     if (options.progress && t >= next_progress) {

@@ -35,6 +35,7 @@ struct RunTick {
   const LaneGraph* lanes = nullptr;
   double sumo_step_seconds = 0.0;
   double record_seconds = 0.0;  // state read, subscriptions included
+  double sumo_step_cpu_seconds = 0.0, record_cpu_seconds = 0.0;  // the same, CPU of this thread
 };
 
 struct RunOptions {

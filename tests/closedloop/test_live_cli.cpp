@@ -1,0 +1,168 @@
+// `trajfuse live` on a shipped scenario with real libsumo (short runs):
+// every vehicle with a full history is predicted every tick (counted here
+// independently from `trajfuse simulate`'s tracks of the same seed), the
+// outputs are byte-identical across runs and across the two ways of reading
+// the states, the fused chain runs on a cv baseline, and bad input leaves no
+// output (or the earlier complete one) behind.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "formats/tracks_csv.hpp"
+#include "predictor/checkpoint.hpp"
+#include "predictor/zstd_stream.hpp"
+#include "tests/support/sim_test_support.hpp"
+
+namespace trajfuse::sim {
+namespace {
+
+using namespace test;
+
+constexpr const char* kRun = " --seed 4 --warmup 30 --duration 20 ";
+
+CommandResult live(const std::string& args) {
+  return run_cli("live " + args + " --cache-dir " + test_cache_dir() + " --quiet");
+}
+
+std::string highway() { return "--scenario " + scenario_file("highway"); }
+
+// The predictions file's lines after the header, decompressed.
+std::vector<nlohmann::json> prediction_lines(const std::string& path) {
+  auto in = open_input_file(path);
+  std::string line;
+  std::vector<nlohmann::json> out;
+  std::getline(*in, line);
+  EXPECT_EQ(nlohmann::json::parse(line)["format"], "trajfuse.live_predictions/1");
+  while (std::getline(*in, line)) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+// A fusion checkpoint of the default shape with seeded weights (the values
+// do not matter here, only that the fused chain runs).
+std::string write_fusion_checkpoint(const TempDir& dir) {
+  FusionModel m;
+  const int F = m.layout().length();
+  m.stats.mean.assign(F, 0.0);
+  m.stats.std.assign(F, 1.0);
+  std::vector<int> sizes = {F};
+  sizes.insert(sizes.end(), m.fusion.hidden.begin(), m.fusion.hidden.end());
+  sizes.push_back(kNumFusionCandidates);
+  m.network = DenseNetwork<double>(sizes);
+  m.network.initialize(7);
+  m.training.epochs = m.training.best_epoch = 1;
+  m.training.train_samples = m.training.heldout_samples = 1;
+  m.training.history.push_back(EpochRecord{1, {}, 0.0, 0.0, 0.0});
+  save_checkpoint(dir.file("fusion.json"), m);
+  return dir.file("fusion.json");
+}
+
+TEST(LiveCli, EveryFullHistoryIsPredictedEveryTickAndRunsRepeatBitForBit) {
+  TempDir a, b, c, sim;
+  ASSERT_EQ(live(highway() + kRun + "--predictor cv --out " + a.path().string()).exit_code, 0);
+  ASSERT_EQ(live(highway() + kRun + "--predictor cv --out " + b.path().string()).exit_code, 0);
+  const auto sub = live(highway() + kRun + "--predictor cv --state-read subscriptions --out " + c.path().string());
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  const auto s = simulate(highway() + kRun + "--out " + sim.path().string());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+
+  for (const char* f : {"predictions.jsonl.zst", "summary.json", "warnings.csv", "manifest.json"}) {
+    EXPECT_EQ(read_file(a.file(f)), read_file(b.file(f))) << f << " differs between two runs";
+  }
+  EXPECT_EQ(read_file(a.file("predictions.jsonl.zst")), read_file(c.file("predictions.jsonl.zst")))
+      << "getters and subscriptions read different states";
+
+  // Independently: a vehicle piece with points at t, t - 0.5, ..., t - 3.5
+  // (8 points, one piece: simulate's tracks split at every gap).
+  std::map<std::int64_t, std::size_t> expected;
+  for (const auto& tr : read_tracks_csv(sim.file("tracks.csv"))) {
+    for (std::size_t k = 7; k < tr.points.size(); ++k) {
+      if (tr.points[k].t_ms - tr.points[k - 7].t_ms == 3500) ++expected[tr.points[k].t_ms];
+    }
+  }
+  std::map<std::int64_t, std::size_t> got;
+  for (const auto& j : prediction_lines(a.file("predictions.jsonl.zst"))) {
+    ++got[std::llround(j["t"].get<double>() * 1000)];
+    EXPECT_EQ(j["future"].size(), 6u);
+  }
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(got, expected);
+  const auto summary = read_json_file(a.file("summary.json"));
+  EXPECT_EQ(summary["ticks"], 41);  // 30 s .. 50 s every 0.5 s
+  std::size_t total = 0;
+  for (const auto& [t, n] : expected) total += n;
+  EXPECT_EQ(summary["predictions"], total);
+  const auto m = manifest(a);
+  EXPECT_EQ(m["format"], "trajfuse.live/1");
+  EXPECT_EQ(m["files"]["predictions"]["count"], total);
+  const auto timing = read_json_file(a.file("timing.json"));
+  for (const char* stage : {"sumo_step", "state_read", "context", "baseline", "candidates", "fusion", "warnings",
+                            "output", "all"}) {
+    EXPECT_TRUE(timing["stages"].contains(stage)) << stage;
+  }
+  EXPECT_EQ(timing["per_tick"]["rows"].size(), 41u);
+}
+
+TEST(LiveCli, FusedOnACvBaselineWithEgosAndARadius) {
+  TempDir ck, all, out;
+  const std::string fusion = write_fusion_checkpoint(ck);
+  auto r = live(highway() + kRun + "--fusion-checkpoint " + fusion + " --out " + all.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto everyone = prediction_lines(all.file("predictions.jsonl.zst"));
+  ASSERT_FALSE(everyone.empty());
+  // The first vehicle predicted as the ego: only vehicles within 40 m of it are predicted.
+  const std::string ego = everyone.front()["id"];
+  r = live(highway() + kRun + "--fusion-checkpoint " + fusion + " --egos " + ego + ",nobody --radius 40 --out " +
+           out.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto near = prediction_lines(out.file("predictions.jsonl.zst"));
+  EXPECT_GT(near.size(), 0u);
+  EXPECT_LT(near.size(), everyone.size());
+  // Every prediction with egos is one of the all-vehicles run's, bit for bit.
+  std::map<std::pair<double, std::string>, nlohmann::json> by_key;
+  for (const auto& j : everyone) by_key[{j["t"].get<double>(), j["id"].get<std::string>()}] = j;
+  for (const auto& j : near) {
+    const auto key = std::make_pair(j["t"].get<double>(), j["id"].get<std::string>());
+    EXPECT_EQ(by_key[key], j);
+  }
+  const auto timing = read_json_file(out.file("timing.json"));
+  EXPECT_GT(timing["stages"]["candidates"]["total_s"].get<double>(), 0.0);
+  EXPECT_GT(timing["stages"]["fusion"]["total_s"].get<double>(), 0.0);
+  EXPECT_EQ(manifest(out)["predictor"]["variant"], "fused");
+  EXPECT_EQ(manifest(out)["predictor"]["baseline"], "cv");
+}
+
+TEST(LiveCli, BadInputIsExit2AndLeavesNoOutputOrKeepsTheEarlierOne) {
+  TempDir dir;
+  write_file(dir.file("broken.sumocfg"), "<configuration><input><net-file value=\"nowhere.net.xml\"/></input>");
+  const std::string out = dir.file("out");
+  auto r = live("--sumocfg " + dir.file("broken.sumocfg") + " --seed 1 --predictor cv --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("SUMO"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The same error message as simulate's.
+  const auto s = simulate("--sumocfg " + dir.file("broken.sumocfg") + " --seed 1 --out " + out);
+  EXPECT_EQ(s.exit_code, 2);
+  EXPECT_EQ(r.err.substr(r.err.find(": error: ")), s.err.substr(s.err.find(": error: ")));
+
+  std::filesystem::create_directories(out);
+  write_file(out + "/manifest.json", "{\"format\": \"trajfuse.live/1\"}\n");  // an earlier complete run
+  write_file(out + "/summary.json", "old\n");
+  r = live("--sumocfg " + dir.file("broken.sumocfg") + " --seed 1 --predictor cv --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(read_file(out + "/manifest.json"), "{\"format\": \"trajfuse.live/1\"}\n");
+  EXPECT_EQ(read_file(out + "/summary.json"), "old\n");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 2);  // no staging folder left
+
+  EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --frobnicate 3 --out " + out).exit_code, 2);
+  EXPECT_EQ(live(highway() + " --seed 1 --out " + out).exit_code, 2);  // fused without a checkpoint
+  EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --egos x --out " + out).exit_code, 2);  // no radius
+  EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --baseline context_net --predictor baseline --out " + out)
+                .exit_code,
+            2);
+  EXPECT_EQ(read_file(out + "/summary.json"), "old\n");
+}
+
+}  // namespace
+}  // namespace trajfuse::sim
