@@ -37,6 +37,53 @@ std::string join(const std::vector<std::string>& v) {
   return out;
 }
 
+// The recorder's state reading at the ticks (getters, or subscriptions made
+// after every step), timed into the run's record seconds, and the tick
+// handed to RunOptions::on_tick.
+class TickReader {
+ public:
+  TickReader(const SumoSession& session, const RunOptions& options, Recorder& recorder, RunResult& r)
+      : session_(session), options_(options), recorder_(recorder), r_(r),
+        subscribing_(options.state_read == StateRead::subscriptions) {}
+
+  void after_step() {
+    if (!subscribing_) return;
+    const auto t0 = Clock::now();
+    const double c0 = thread_cpu_seconds();
+    subscriptions_.subscribe(session_, session_.call("", "listing departures",
+                                                     [] { return libsumo::Simulation::getDepartedIDList(); }));
+    r_.record_cpu_seconds += thread_cpu_seconds() - c0;
+    r_.record_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  void record(std::int64_t t) {
+    const auto t0 = Clock::now();
+    const double c0 = thread_cpu_seconds();
+    const auto ids = session_.call("", "listing vehicles", [] { return libsumo::Vehicle::getIDList(); });
+    if (subscribing_) {
+      subscriptions_.read(session_, ids, states_);
+      recorder_.record_states(t, states_, [this](const std::string& id) { return read_vehicle_info(session_, id); });
+    } else {
+      recorder_.record(session_, t, ids);
+    }
+    r_.record_cpu_seconds += thread_cpu_seconds() - c0;
+    r_.record_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (options_.on_tick) {
+      options_.on_tick({t, &recorder_, &ids, &r_.lanes, r_.sumo_step_seconds, r_.record_seconds,
+                        r_.sumo_step_cpu_seconds, r_.record_cpu_seconds});
+    }
+  }
+
+ private:
+  const SumoSession& session_;
+  const RunOptions& options_;
+  Recorder& recorder_;
+  RunResult& r_;
+  bool subscribing_;
+  StateSubscriptions subscriptions_;
+  std::vector<VehicleState> states_;
+};
+
 }  // namespace
 
 EgoInserter::EgoInserter(const Scenario& s, const SumoInputs& in) {
@@ -125,10 +172,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   std::set<std::pair<std::string, std::string>> collided;
   std::int64_t next_progress = r.begin_ms;
   recorder.keep_last(options.keep_last);
-  const bool subscribing = options.state_read == StateRead::subscriptions;
-  StateSubscriptions subscriptions;
-  std::vector<VehicleState> states;
-  const VehicleInfoReader info = [&session](const std::string& id) { return read_vehicle_info(session, id); };
+  TickReader reader(session, options, recorder, r);
 
   using libsumo::Simulation;
   using libsumo::Vehicle;
@@ -157,13 +201,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
         for (const auto& id : arrived) recorder.drop(id);
       }
     });
-    if (subscribing) {
-      const auto sub_start = Clock::now();
-      const double sub_cpu = thread_cpu_seconds();
-      subscriptions.subscribe(session, session.call("", "listing departures", [] { return Simulation::getDepartedIDList(); }));
-      r.record_cpu_seconds += thread_cpu_seconds() - sub_cpu;
-      r.record_seconds += std::chrono::duration<double>(Clock::now() - sub_start).count();
-    }
+    reader.after_step();
     ego_speed.update(session, t, step_ms);
     if (s.family == Family::kSumo) {
       // Existing scenarios get their driver parameters vehicle by vehicle.
@@ -171,21 +209,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
     }
     if (recording) {
       stressors.on_step(session, t, count);
-      if (recorder.is_tick(t)) {
-        const auto record_start = Clock::now();
-        const double record_cpu = thread_cpu_seconds();
-        const auto ids = session.call("", "listing vehicles", [] { return Vehicle::getIDList(); });
-        if (subscribing) {
-          subscriptions.read(session, ids, states);
-          recorder.record_states(t, states, info);
-        } else {
-          recorder.record(session, t, ids);
-        }
-        r.record_cpu_seconds += thread_cpu_seconds() - record_cpu;
-        r.record_seconds += std::chrono::duration<double>(Clock::now() - record_start).count();
-        if (options.on_tick) options.on_tick({t, &recorder, &ids, &r.lanes, r.sumo_step_seconds, r.record_seconds,
-                                          r.sumo_step_cpu_seconds, r.record_cpu_seconds});
-      }
+      if (recorder.is_tick(t)) reader.record(t);
     }
     if (options.progress && t >= next_progress) {
       options.progress({static_cast<double>(t) / 1000.0, static_cast<double>(end_ms) / 1000.0, count});
