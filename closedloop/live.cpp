@@ -9,6 +9,7 @@
 
 #include "common/cpu_time.hpp"
 #include "common/hash.hpp"
+#include "formats/csv_field.hpp"
 #include "predictor/checkpoint.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
@@ -295,8 +296,11 @@ LiveSummary run_live(const LiveRequest& req) {
     const auto w0 = Clock::now();
     writer.write(tick);
     for (const auto& w : tick.warnings) {
-      warnings_csv += format_double(row.t) + "," + w.ego + "," + w.other + "," + std::to_string(w.predicted_step) +
-                      "," + format_double(w.distance) + "\n";
+      warnings_csv += format_double(row.t) + ",";
+      append_csv_field(warnings_csv, w.ego);  // SUMO ids may hold commas: quoted as RFC 4180
+      warnings_csv += ",";
+      append_csv_field(warnings_csv, w.other);
+      warnings_csv += "," + std::to_string(w.predicted_step) + "," + format_double(w.distance) + "\n";
     }
     row.stages.output = since(w0);
     row.cpu_output = thread_cpu_seconds() - c1;
