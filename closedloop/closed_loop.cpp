@@ -12,6 +12,7 @@
 
 #include "common/hash.hpp"
 #include "eval/warnings.hpp"
+#include "formats/time_ms.hpp"
 #include "formats/windows.hpp"
 #include "predictor/baseline_registry.hpp"
 #include "predictor/checkpoint.hpp"
@@ -46,7 +47,6 @@ constexpr int kEgoSpeedMode = 32;
 // Strategic lane changes only (to stay on the route); no speed-gain changes.
 constexpr int kEgoLaneChangeMode = 0b000000000001;
 
-std::int64_t to_ms(double s) { return static_cast<std::int64_t>(std::llround(s * 1000.0)); }
 double seconds(std::int64_t t_ms) { return static_cast<double>(t_ms) / 1000.0; }
 
 std::string variant_context(const SumoSession& session, OnlineVariant v) {

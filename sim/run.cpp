@@ -36,6 +36,53 @@ std::string join(const std::vector<std::string>& v) {
   return out;
 }
 
+// The recorder's state reading at the ticks (getters, or subscriptions made
+// after every step), timed into the run's record seconds, and the tick
+// handed to RunOptions::on_tick.
+class TickReader {
+ public:
+  TickReader(const SumoSession& session, const RunOptions& options, Recorder& recorder, RunResult& r)
+      : session_(session), options_(options), recorder_(recorder), r_(r),
+        subscribing_(options.state_read == StateRead::subscriptions) {}
+
+  void after_step() {
+    if (!subscribing_) return;
+    const auto t0 = Clock::now();
+    const double c0 = thread_cpu_seconds();
+    subscriptions_.subscribe(session_, session_.call("", "listing departures",
+                                                     [] { return libsumo::Simulation::getDepartedIDList(); }));
+    r_.record_cpu_seconds += thread_cpu_seconds() - c0;
+    r_.record_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  void record(std::int64_t t) {
+    const auto t0 = Clock::now();
+    const double c0 = thread_cpu_seconds();
+    const auto ids = session_.call("", "listing vehicles", [] { return libsumo::Vehicle::getIDList(); });
+    if (subscribing_) {
+      subscriptions_.read(session_, ids, states_);
+      recorder_.record_states(t, states_, [this](const std::string& id) { return read_vehicle_info(session_, id); });
+    } else {
+      recorder_.record(session_, t, ids);
+    }
+    r_.record_cpu_seconds += thread_cpu_seconds() - c0;
+    r_.record_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (options_.on_tick) {
+      options_.on_tick({t, &recorder_, &ids, &r_.lanes, r_.sumo_step_seconds, r_.record_seconds,
+                        r_.sumo_step_cpu_seconds, r_.record_cpu_seconds});
+    }
+  }
+
+ private:
+  const SumoSession& session_;
+  const RunOptions& options_;
+  Recorder& recorder_;
+  RunResult& r_;
+  bool subscribing_;
+  StateSubscriptions subscriptions_;
+  std::vector<VehicleState> states_;
+};
+
 }  // namespace
 
 EgoInserter::EgoInserter(const Scenario& s, const SumoInputs& in) {
@@ -123,6 +170,8 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   EgoSpeedDriver ego_speed(s, options.seed);  // ego.speed_profile; inactive without one
   std::set<std::pair<std::string, std::string>> collided;
   std::int64_t next_progress = r.begin_ms;
+  recorder.keep_last(options.keep_last);
+  TickReader reader(session, options, recorder, r);
 
   using libsumo::Simulation;
   using libsumo::Vehicle;
@@ -145,8 +194,13 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
       r.teleports += teleported.size();
       for (const auto& id : teleported) recorder.mark_gap(id);
       stressors.on_removed(teleported);
-      stressors.on_removed(Simulation::getArrivedIDList());
+      const auto arrived = Simulation::getArrivedIDList();
+      stressors.on_removed(arrived);
+      if (options.keep_last > 0) {
+        for (const auto& id : arrived) recorder.drop(id);
+      }
     });
+    reader.after_step();
     ego_speed.update(session, t, step_ms);
     if (s.family == Family::kSumo) {
       // Existing scenarios get their driver parameters vehicle by vehicle.
@@ -154,13 +208,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
     }
     if (recording) {
       stressors.on_step(session, t, count);
-      if (recorder.is_tick(t)) {
-        const auto record_start = Clock::now();
-        const double record_cpu = thread_cpu_seconds();
-        recorder.record(session, t, session.call("", "listing vehicles", [] { return Vehicle::getIDList(); }));
-        r.record_cpu_seconds += thread_cpu_seconds() - record_cpu;
-        r.record_seconds += std::chrono::duration<double>(Clock::now() - record_start).count();
-      }
+      if (recorder.is_tick(t)) reader.record(t);
     }
     if (options.progress && t >= next_progress) {
       options.progress({static_cast<double>(t) / 1000.0, static_cast<double>(end_ms) / 1000.0, count});
