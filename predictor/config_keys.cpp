@@ -33,6 +33,26 @@ std::string choice_list(const std::vector<std::string>& choices) {
   return out;
 }
 
+// What `broken` of an entry says: the first rule the value (or, for a list,
+// the first element) breaks, "" when none. `value` outlives the table.
+template <class T>
+std::function<std::string()> scalar_check(const T& value, std::vector<ValueRule> rules) {
+  return [&value, rules = std::move(rules)] {
+    const ValueRule* r = broken_rule(rules, static_cast<double>(value));
+    return r ? r->what : std::string();
+  };
+}
+
+template <class List>
+std::function<std::string()> element_check(List values, std::vector<ValueRule> rules) {
+  return [values, rules = std::move(rules)] {
+    for (const auto& x : *values) {
+      if (const ValueRule* r = broken_rule(rules, static_cast<double>(x))) return r->what;
+    }
+    return std::string();
+  };
+}
+
 }  // namespace
 
 ValueRule positive() {
@@ -103,20 +123,14 @@ ConfigKeys& ConfigKeys::add_entry(const std::string& path, Entry entry) {
 ConfigKeys& ConfigKeys::add(const std::string& path, double& value, Rules rules) {
   Entry e;
   e.read = [&value](YamlMap& m, const std::string& k) { m.read(k, value); };
-  e.broken = [&value, rules = std::move(rules)] {
-    const ValueRule* r = broken_rule(rules, value);
-    return r ? r->what : std::string();
-  };
+  e.broken = scalar_check(value, std::move(rules));
   return add_entry(path, std::move(e));
 }
 
 ConfigKeys& ConfigKeys::add(const std::string& path, int& value, Rules rules) {
   Entry e;
   e.read = [&value](YamlMap& m, const std::string& k) { m.read(k, value); };
-  e.broken = [&value, rules = std::move(rules)] {
-    const ValueRule* r = broken_rule(rules, value);
-    return r ? r->what : std::string();
-  };
+  e.broken = scalar_check(value, std::move(rules));
   return add_entry(path, std::move(e));
 }
 
@@ -142,24 +156,14 @@ ConfigKeys& ConfigKeys::add_required(const std::string& path, std::string& value
 ConfigKeys& ConfigKeys::add(const std::string& path, std::vector<double>& value, Rules rules) {
   Entry e;
   e.read = [&value](YamlMap& m, const std::string& k) { m.read(k, value); };
-  e.broken = [&value, rules = std::move(rules)] {
-    for (double x : value) {
-      if (const ValueRule* r = broken_rule(rules, x)) return r->what;
-    }
-    return std::string();
-  };
+  e.broken = element_check(&value, std::move(rules));
   return add_entry(path, std::move(e));
 }
 
 ConfigKeys& ConfigKeys::add(const std::string& path, std::vector<int>& value, Rules rules) {
   Entry e;
   e.read = [&value](YamlMap& m, const std::string& k) { m.read(k, value); };
-  e.broken = [&value, rules = std::move(rules)] {
-    for (int x : value) {
-      if (const ValueRule* r = broken_rule(rules, x)) return r->what;
-    }
-    return std::string();
-  };
+  e.broken = element_check(&value, std::move(rules));
   return add_entry(path, std::move(e));
 }
 
@@ -178,12 +182,7 @@ ConfigKeys& ConfigKeys::add_fixed(const std::string& path, std::span<double> val
     if (v.size() != value.size()) m.fail(k, "must be a list of " + std::to_string(value.size()) + " numbers");
     for (std::size_t i = 0; i < v.size(); ++i) value[i] = v[i];
   };
-  e.broken = [value, rules = std::move(rules)] {
-    for (double x : value) {
-      if (const ValueRule* r = broken_rule(rules, x)) return r->what;
-    }
-    return std::string();
-  };
+  e.broken = element_check(std::make_shared<std::span<double>>(value), std::move(rules));
   return add_entry(path, std::move(e));
 }
 
