@@ -151,7 +151,7 @@ Json summary_json(const std::vector<TickRow>& rows, std::size_t predictions, std
 
 // What live sees of the recorder at a tick: the current piece of every
 // vehicle on the road, copied (only the last points are kept, recorder.hpp).
-void gather_tracks(const RunTick& rt, TrackSet& tracks, std::vector<std::string>& vehicles) {
+void gather_tracks(const RecordingTick& rt, TrackSet& tracks, std::vector<std::string>& vehicles) {
   tracks.clear();
   vehicles.clear();
   for (const auto& id : *rt.ids) {
@@ -272,7 +272,7 @@ LiveSummary run_live(const LiveRequest& req) {
   // The history, the neighbours' histories and the perception latency, plus one.
   const auto latency_ticks = static_cast<std::size_t>(std::ceil(req.scenario.perception.latency / windows.dt));
   ro.keep_last = static_cast<std::size_t>(std::max(windows.history, windows.neighbor_history)) + latency_ticks + 1;
-  ro.on_tick = [&](const RunTick& rt) {
+  ro.on_tick = [&](const RecordingTick& rt) {
     TickRow row;
     row.t = static_cast<double>(rt.t_ms) / 1000.0;
     row.sumo_step = rt.sumo_step_seconds - last_sumo;

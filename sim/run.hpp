@@ -28,7 +28,7 @@ struct RunProgress {
 // What a run hands `RunOptions::on_tick` at every recording tick (trajfuse
 // live): the recorder just updated, the vehicles on the road, and the
 // stages' seconds so far (wall clock, cumulative).
-struct RunTick {
+struct RecordingTick {
   std::int64_t t_ms = 0;
   const Recorder* recorder = nullptr;
   const std::vector<std::string>* ids = nullptr;
@@ -46,7 +46,7 @@ struct RunOptions {
   // trajfuse live: called after recording each tick; the recorder keeps only
   // the last `keep_last` points of each track (0: all, as simulate needs);
   // the states are read by getters or subscriptions (sim/vehicle_states.hpp).
-  std::function<void(const RunTick&)> on_tick;
+  std::function<void(const RecordingTick&)> on_tick;
   std::size_t keep_last = 0;
   StateRead state_read = StateRead::getters;
 };
