@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "closedloop/closed_loop_tick.hpp"
+#include "tests/closedloop/ego_fixtures.hpp"
 
 namespace trajfuse::sim {
 namespace {
@@ -20,13 +21,7 @@ EgoController controller(double desired) {
   return EgoController(p, WarningConfig{}, 0.5, 0.1);
 }
 
-EgoSituation ego_at_origin(double v) {
-  EgoSituation s;
-  s.speed = v;
-  s.length = 4.5;
-  s.width = 1.8;
-  return s;
-}
+using test_fixtures::ego_at_origin;
 
 Sample standing_sample(const std::string& id, double x, double length, double width) {
   Sample s;

@@ -10,6 +10,7 @@
 #include "predictor/json_io.hpp"
 #include "closedloop/closed_loop_config.hpp"
 #include "closedloop/ego_controller.hpp"
+#include "tests/closedloop/ego_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace trajfuse::sim {
@@ -21,13 +22,7 @@ PlannerConfig planner(double desired) {
   return p;
 }
 
-EgoSituation ego_at_origin(double v) {
-  EgoSituation s;
-  s.speed = v;
-  s.length = 4.5;
-  s.width = 1.8;
-  return s;
-}
+using test_fixtures::ego_at_origin;
 
 EgoPath straight_path() { return EgoPath({Point2(0, 0), Point2(200, 0)}); }
 
