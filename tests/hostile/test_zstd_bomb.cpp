@@ -19,6 +19,23 @@ namespace {
 
 using test::TempDir;
 
+// The sanitizer build (Makefile `san-build`) runs this suite too, for the
+// memory safety of the decompression path; ASan and UBSan make the CLI
+// several times slower, so there the child gets 120 s and the 20 s target
+// is not asserted. The main build's ctest asserts it.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+constexpr const char* kChildTimeout = kSanitized ? "timeout 120 " : "timeout 20 ";
+
 constexpr std::size_t kBombBytes = std::size_t{1} << 30;  // 1 GiB decompressed
 constexpr long kMaxRssKb = 400 * 1024;                    // far below the 1 GiB a reader that held it would take
 
@@ -39,13 +56,13 @@ struct Timed {
   long max_rss_kb = 0;
 };
 
-// Runs the CLI under `timeout 20` and GNU time, which writes the peak
+// Runs the CLI under `timeout` (kChildTimeout) and GNU time, which writes the peak
 // resident memory to its own file so that stderr stays the CLI's.
 Timed run_measured(const TempDir& dir, const std::string& args) {
   const std::string rss = dir.file("rss.txt");
   const auto start = std::chrono::steady_clock::now();
   Timed t;
-  t.result = test::run_command("/usr/bin/time -f %M -o " + rss + " timeout 20 " + test::cli_path() + " " + args);
+  t.result = test::run_command("/usr/bin/time -f %M -o " + rss + " " + kChildTimeout + test::cli_path() + " " + args);
   t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // The last line (GNU time writes "Command exited with non-zero status 2" before it).
   std::string text = test::read_file(rss);
@@ -55,7 +72,8 @@ Timed run_measured(const TempDir& dir, const std::string& args) {
 }
 
 void expect_bounded(const Timed& t) {
-  EXPECT_LT(t.seconds, 20.0);  // the target; unbounded readers took 17 s and 32 s (exit 0) at main
+  // The target; unbounded readers took 17 s and 32 s (exit 0) at main.
+  if (!kSanitized) EXPECT_LT(t.seconds, 20.0);
   EXPECT_LT(t.max_rss_kb, kMaxRssKb) << "peak resident memory " << t.max_rss_kb << " KB";
 }
 
