@@ -73,7 +73,9 @@ Timed run_measured(const TempDir& dir, const std::string& args) {
 
 void expect_bounded(const Timed& t) {
   // The target; unbounded readers took 17 s and 32 s (exit 0) at main.
-  if (!kSanitized) EXPECT_LT(t.seconds, 20.0);
+  if (!kSanitized) {
+    EXPECT_LT(t.seconds, 20.0);
+  }
   EXPECT_LT(t.max_rss_kb, kMaxRssKb) << "peak resident memory " << t.max_rss_kb << " KB";
 }
 
