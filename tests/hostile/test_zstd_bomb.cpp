@@ -108,6 +108,9 @@ TEST(HostileZstdBomb, OneEndlessLineIsRefusedByTheEvaluation) {
 }
 
 TEST(HostileZstdBomb, AGigabyteOfBlankLinesIsRefusedByTheExpansionLimit) {
+  // Under ASan the 256 MiB of blank lines before the limit took 32 s to over
+  // 120 s from run to run; the main build runs this case with its 20 s target.
+  if (kSanitized) GTEST_SKIP() << "too slow under ASan; run by the main build";
   TempDir dir;
   const std::string bomb = dir.file("blank.jsonl.zst");
   write_bomb(bomb, sample_line("a") + "\n", '\n', kBombBytes);
