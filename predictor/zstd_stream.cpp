@@ -108,10 +108,12 @@ std::size_t ZstdReader::feed(std::string_view bytes, std::string& out, std::size
 
 namespace {
 
-// Decompresses what it reads from `source` (the file's own buffer).
+// Decompresses what it reads from `source` (the file's own buffer). Its
+// errors name neither the file nor the line: the reader of the stream
+// (JsonlReader) prefixes both, so that the file is named once.
 class ZstdStreambuf : public std::streambuf {
  public:
-  ZstdStreambuf(std::streambuf* source, std::string path) : source_(source), path_(std::move(path)), in_(1 << 16) {}
+  explicit ZstdStreambuf(std::streambuf* source) : source_(source), in_(1 << 16) {}
 
  protected:
   int_type underflow() override {
@@ -124,40 +126,32 @@ class ZstdStreambuf : public std::streambuf {
         const std::streamsize got = source_->sgetn(in_.data(), static_cast<std::streamsize>(in_.size()));
         if (got <= 0) {
           if (!reader_.at_frame_end()) {
-            throw InputError(path_ + ": truncated zstd stream (the file ends inside a compressed frame, after line " +
-                             std::to_string(lines_) + ")");
+            throw InputError("truncated zstd stream (the file ends inside a compressed frame)");
           }
           return traits_type::eof();
         }
         in_pos_ = 0;
         in_len_ = static_cast<std::size_t>(got);
       }
-      try {
-        in_pos_ += reader_.feed(std::string_view(in_.data() + in_pos_, in_len_ - in_pos_), out_);
-      } catch (const InputError& e) {
-        throw InputError(path_ + ": " + e.what() + " after line " + std::to_string(lines_));
-      }
+      in_pos_ += reader_.feed(std::string_view(in_.data() + in_pos_, in_len_ - in_pos_), out_);
     }
-    lines_ += static_cast<std::size_t>(std::count(out_.begin(), out_.end(), '\n'));
     setg(out_.data(), out_.data(), out_.data() + out_.size());
     return traits_type::to_int_type(*gptr());
   }
 
  private:
   std::streambuf* source_;
-  std::string path_;
   std::vector<char> in_;
   std::size_t in_pos_ = 0, in_len_ = 0;  // the part of in_ not yet given to zstd
   std::string out_;
   ZstdReader reader_;
-  std::size_t lines_ = 0;  // lines decoded before the current block
 };
 
 // An ifstream whose reads go through ZstdStreambuf, so that every caller of
 // open_input_file keeps one stream type.
 class ZstdFile : public std::ifstream {
  public:
-  explicit ZstdFile(const std::string& path) : std::ifstream(path, std::ios::binary), zbuf_(std::ifstream::rdbuf(), path) {
+  explicit ZstdFile(const std::string& path) : std::ifstream(path, std::ios::binary), zbuf_(std::ifstream::rdbuf()) {
     std::istream::rdbuf(&zbuf_);
     // Lets the InputError of a damaged file out of getline instead of a
     // silent end of input.

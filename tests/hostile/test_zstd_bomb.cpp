@@ -79,6 +79,13 @@ void expect_bounded(const Timed& t) {
   EXPECT_LT(t.max_rss_kb, kMaxRssKb) << "peak resident memory " << t.max_rss_kb << " KB";
 }
 
+// The message names the file once, with the line the decoder stopped in.
+void expect_file_named_once(const std::string& err, const std::string& file) {
+  const auto first = err.find(file + ":");
+  ASSERT_NE(first, std::string::npos) << err;
+  EXPECT_EQ(err.find(file, first + file.size()), std::string::npos) << "named twice: " << err;
+}
+
 TEST(HostileZstdBomb, TheBombIsSmall) {
   // The premise of the cases below: the whole gigabyte fits in one 64 KiB
   // read of the compressed file.
@@ -116,12 +123,14 @@ TEST(HostileZstdBomb, AGigabyteOfBlankLinesIsRefusedByTheExpansionLimit) {
   write_bomb(bomb, sample_line("a") + "\n", '\n', kBombBytes);
   const Timed t = run_measured(dir, "export samples --in " + bomb + " --out " + dir.file("out.jsonl"));
   expect_refused(t.result, {bomb + ":", "expands more than 2000x", "decompression bomb"}, dir.file("out.jsonl"));
+  expect_file_named_once(t.result.err, bomb);
   expect_bounded(t);
 
   test::write_file(dir.file("p.jsonl"), prediction_line("a") + "\n");
   const Timed e = run_measured(dir, "evaluate --samples " + bomb + " --predictions cv=" + dir.file("p.jsonl") +
                                         " --out " + dir.file("eval"));
   expect_refused(e.result, {bomb + ":", "expands more than 2000x"}, dir.file("eval"));
+  expect_file_named_once(e.result.err, bomb);
   expect_bounded(e);
 }
 
