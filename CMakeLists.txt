@@ -109,6 +109,9 @@ endif()
 if(TRAJFUSE_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+# The benchmark programs are not part of `all`: `make test` (CI) has no use for
+# them, and they were a tenth of its build. `make bench` (target `benches`)
+# builds and runs them.
 if(TRAJFUSE_BUILD_BENCH)
-  add_subdirectory(bench)
+  add_subdirectory(bench EXCLUDE_FROM_ALL)
 endif()

@@ -53,7 +53,8 @@ fuzz: san-build
 	bash scripts/run-fuzz.sh $(SAN_BUILD) $(FUZZ_TIME)
 
 bench: build
-	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b; done
+	cmake --build $(BUILD) --target benches -j$(JOBS)
+	@for b in $(BUILD)/bench/bench_*; do [ -x "$$b" ] && [ -f "$$b" ] || continue; echo "== $$b"; $$b; done
 
 clean:
 	rm -rf $(BUILD) $(SAN_BUILD)

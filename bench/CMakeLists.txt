@@ -1,9 +1,11 @@
 # Google Benchmark programs, one per file: bench_<name>.cpp -> bench_<name>.
 find_package(benchmark REQUIRED)
 file(GLOB TRAJFUSE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+add_custom_target(benches)
 foreach(src ${TRAJFUSE_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  add_dependencies(benches ${name})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE trajfuse_predictor trajfuse_eval benchmark::benchmark
     Threads::Threads trajfuse_warnings)

@@ -1,4 +1,5 @@
 # One GoogleTest executable per component folder; every *.cpp in the folder joins it.
+set(TRAJFUSE_TEST_OPT "-O1" CACHE STRING "Optimisation of the test executables' own code in Release builds")
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -20,6 +21,10 @@ function(trajfuse_test_suite name)
   # builds): a test file's file-local helpers share a translation unit with
   # other test files, so they need names of their own (tests/README.md).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  # The tests' own code at -O1 in an optimised build: it runs for seconds in
+  # all, and -O3 code generation of its unity batches was a third of the
+  # build (bench/README.md "Build time"). The libraries it tests stay -O3.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:${TRAJFUSE_TEST_OPT}>)
   trajfuse_precompile(${name} <gtest/gtest.h>)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
     yaml-cpp trajfuse_warnings)
@@ -35,8 +40,11 @@ trajfuse_test_suite(test_predictor DIRS predictor LIBS trajfuse_predictor)
 # These two replace the global allocation functions (operator new / malloc) to
 # count allocations; inside a batch GCC would inline the replacements into
 # other files' code and warn on new/free pairs that are in fact matched.
+# At -O1 (TRAJFUSE_TEST_OPT) GCC 12 also sees the replacement operator delete's
+# free() next to a `new` it does not know is the replacement's malloc, and
+# warns of a mismatch that is not one.
 set_source_files_properties(predictor/test_allocation_free.cpp predictor/test_fusion_allocation.cpp
-  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 # hostile/: the real CLI on spoiled files (issue 17), each case under `timeout 20`.
 trajfuse_test_suite(test_eval DIRS common formats eval apps hostile LIBS trajfuse_eval)
 if(TRAJFUSE_WITH_SUMO)
