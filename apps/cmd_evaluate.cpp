@@ -18,6 +18,7 @@
 #include "predictor/errors.hpp"
 #include "predictor/fusion_pipeline.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/mode_policy.hpp"
 #include "predictor/path_guard.hpp"
 #include "predictor/predictor_config.hpp"
 
@@ -35,6 +36,8 @@ struct EvaluateOptions {
   std::string config;
   std::string predictor_config;
   bool all_modes = false;
+  std::string mode_policy = "all";
+  const CLI::Option* mode_policy_option = nullptr;  // given or not: --mode-policy needs --all-modes
 };
 
 std::pair<std::string, std::string> split_named(const std::string& arg) {
@@ -67,7 +70,7 @@ class Stopwatch {
 // `--model M`: the fusion model runs in process on (samples, baseline), giving
 // the records `trajfuse fuse` would have written.
 FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline, const std::string& model_path,
-                         bool all_modes, PredictorConfig& predictor) {
+                         ModePolicy* policy, PredictorConfig& predictor) {
   FusionPipeline pipeline(load_checkpoint(model_path));
   predictor = pipeline.model().predictor;
   std::unordered_map<std::string, const Prediction*> by_id;
@@ -87,12 +90,14 @@ FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline
     const Trajectory& c0 = p.most_probable();
     FusedRecord r;
     try {
-      if (all_modes) {
-        // K-mode fusion as `fuse --all-modes`: every mode fused, the baseline's probabilities.
+      if (policy != nullptr) {
+        // K-mode fusion as `fuse --all-modes --mode-policy`: the baseline's probabilities.
         modes.resize(p.modes.size());
         pipeline.fuse_modes(s.history, p.modes, modes);
         result = modes[p.most_probable_index()];
-        for (const auto& m : modes) r.modes.push_back(m.fused);
+        std::vector<Trajectory> each;
+        for (const auto& m : modes) each.push_back(m.fused);
+        r.modes = apply_mode_policy(*policy, p.modes, each, p.most_probable_index());
         r.probs = p.probs;
       } else {
         pipeline.fuse(s.history, c0, result);
@@ -115,6 +120,8 @@ int run_evaluate(const EvaluateOptions& opt) {
   if (opt.all_modes && opt.model.empty()) {
     throw InputError("--all-modes needs --model (a --fused file from `fuse --all-modes` carries its modes)");
   }
+  if (opt.mode_policy_option->count() > 0 && !opt.all_modes) throw InputError("--mode-policy needs --all-modes");
+  ModePolicy policy = parse_mode_policy_option(opt.mode_policy);
   const bool fusion = !opt.fused.empty() || !opt.model.empty();
   if (fusion && opt.baseline.empty()) throw InputError("--fused and --model need --baseline (the predictions fused)");
   if (fusion && !opt.predictions.empty()) {
@@ -148,7 +155,7 @@ int run_evaluate(const EvaluateOptions& opt) {
       fused = read_fused_set(opt.fused);
     } else {
       if (!opt.predictor_config.empty()) throw InputError("--model carries its own predictor config; drop --predictor-config");
-      fused = fuse_in_process(samples, baseline, opt.model, opt.all_modes, predictor);
+      fused = fuse_in_process(samples, baseline, opt.model, opt.all_modes ? &policy : nullptr, predictor);
     }
     resolved["predictor"] = predictor_config_to_json(predictor);
     timing["read_s"] = clock.lap();
@@ -196,6 +203,8 @@ void add_evaluate_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--predictor-config", opt->predictor_config,
                   "predictor config YAML for the EKF candidates (default: built-in, = configs/predictor.yaml)");
   sub->add_flag("--all-modes", opt->all_modes, "with --model: fuse every baseline mode (K-mode fusion, as fuse --all-modes)");
+  opt->mode_policy_option = sub->add_option("--mode-policy", opt->mode_policy,
+                                            "with --all-modes: all (the default) or diverse, as fuse");
   commands.add(sub, [opt] { return run_evaluate(*opt); });
 }
 

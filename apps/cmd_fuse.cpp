@@ -1,6 +1,7 @@
 // trajfuse fuse: fusion checkpoint + samples + baseline predictions -> fused
 // predictions JSONL (docs/architecture.md, "Fused output"), world frame.
-// --all-modes: K-mode fusion, every baseline mode fused (docs/fusion.md).
+// --all-modes: K-mode fusion, every baseline mode fused (docs/fusion.md);
+// --mode-policy picks how the K output modes are made (predictor/mode_policy.hpp).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "predictor/fusion_data.hpp"
 #include "predictor/fusion_pipeline.hpp"
 #include "predictor/json_io.hpp"
+#include "predictor/mode_policy.hpp"
 #include "predictor/path_guard.hpp"
 
 namespace trajfuse::cli {
@@ -25,6 +27,8 @@ struct FuseOptions {
   std::string out;
   bool quiet = false;
   bool all_modes = false;
+  std::string mode_policy = "all";
+  const CLI::Option* mode_policy_option = nullptr;  // given or not: --mode-policy needs --all-modes
 };
 
 double ade(const Trajectory& a, const std::vector<Point2>& truth) {
@@ -97,6 +101,9 @@ int run_fuse(const FuseOptions& opt) {
       .input("--baseline", opt.baseline)
       .output_file("--out", opt.out)
       .check();
+  // Checked before any file is read: a typo in the policy must not cost a fusion pass.
+  if (opt.mode_policy_option->count() > 0 && !opt.all_modes) throw InputError("--mode-policy needs --all-modes");
+  const ModePolicy policy = parse_mode_policy_option(opt.mode_policy);
   FusionPipeline pipeline(load_checkpoint(opt.model));
   const PredictorConfig& pc = pipeline.model().predictor;
   const SampleShape shape = sample_shape(pc.history, pc.horizon, pc.dt);
@@ -120,11 +127,15 @@ int run_fuse(const FuseOptions& opt) {
     j["fused"] = trajectory_to_json(r.fused);
     j["baseline"] = trajectory_to_json(c0);
     if (opt.all_modes) {
-      // Mode k fused with the EKF candidates; its probability is the
-      // baseline's (docs/fusion.md "K-mode fusion").
+      // Mode k fused with the EKF candidates, then the policy; the
+      // probabilities are the baseline's (docs/fusion.md "K-mode fusion").
+      const std::size_t k_modes = matched[i]->modes.size();
+      std::vector<Trajectory> each(k_modes);
+      for (std::size_t k = 0; k < k_modes; ++k) each[k] = fused.modes[fused.first[i] + k].fused;
       nlohmann::ordered_json modes = nlohmann::ordered_json::array();
-      for (std::size_t k = 0; k < matched[i]->modes.size(); ++k) {
-        modes.push_back(trajectory_to_json(fused.modes[fused.first[i] + k].fused));
+      for (const Trajectory& m :
+           apply_mode_policy(policy, matched[i]->modes, each, matched[i]->most_probable_index())) {
+        modes.push_back(trajectory_to_json(m));
       }
       j["modes"] = std::move(modes);
       j["probs"] = matched[i]->probs;
@@ -160,6 +171,8 @@ void add_fuse_command(CLI::App& app, CommandSet& commands) {
   sub->add_flag("--quiet", opt->quiet, "no summary line");
   sub->add_flag("--all-modes", opt->all_modes,
                 "fuse every baseline mode too: adds \"modes\" and \"probs\" (the baseline's) to each record");
+  opt->mode_policy_option = sub->add_option("--mode-policy", opt->mode_policy,
+                  "with --all-modes: all (every mode fused, the default) or diverse (docs/fusion.md \"K-mode fusion\")");
   commands.add(sub, [opt] { return run_fuse(*opt); });
 }
 
