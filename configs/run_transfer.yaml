@@ -32,7 +32,8 @@ transfer:                       # paper Table 2; entries with the same predictor
   seeds: [0, 1, 2]              # fusion training seeds (training.seed of fusion.yaml)
   predictors:
     - {name: context_net, predictor: context_net}            # the run's own baseline, top-1
-    - {name: context_net_k5, predictor: context_net, top_k: 5}   # the same, every mode fused: minADE_5 / minFDE_5
+    - {name: context_net_k5, predictor: context_net, top_k: 5, mode_policy: diverse}   # the same, K modes: minADE_5 / minFDE_5
+      # mode_policy: all (every mode fused) or diverse (docs/fusion.md "Mode policies"; beats minADE_5 on every seed)
     - {name: context_net_no_map_neighbors, predictor: context_net, config: context_net_no_map_neighbors.yaml}
     # - {name: mine, predictor: file, path: mine_train_heldout.jsonl, eval_path: mine_eval.jsonl}
     # - {name: ext, predictor: external, command: "python3 my_predictor.py"}

@@ -32,6 +32,7 @@ StudyTransfer read_study_transfer(YamlMap& root) {
       e.read("eval_path", p.eval_path);
       e.read("command", p.command);
       e.read("top_k", p.top_k);
+      e.read("mode_policy", p.mode_policy);
       // Each entry's own keys are checked where they are, so the message points at its line.
       if (p.name.empty()) e.fail("name", "is required");
       if (p.predictor != "context_net" && p.predictor != "file" && p.predictor != "external") {
@@ -45,6 +46,10 @@ StudyTransfer read_study_transfer(YamlMap& root) {
       if (p.predictor == "external" && p.command.empty()) e.fail("command", "is required for an external predictor");
       if (p.predictor != "external" && !p.command.empty()) e.fail("command", "applies to an external predictor only");
       if (p.top_k < 1) e.fail("top_k", "must be at least 1");
+      if (p.mode_policy != "all" && p.mode_policy != "diverse") {
+        e.fail("mode_policy", "is '" + p.mode_policy + "', expected all or diverse");
+      }
+      if (p.top_k == 1 && p.mode_policy != "all") e.fail("mode_policy", "applies to top_k > 1 only");
       e.finish();
       t.predictors.push_back(p);
     }
@@ -95,6 +100,8 @@ nlohmann::ordered_json study_transfer_json(const StudyTransfer& t) {
   for (const auto& p : t.predictors) {
     list.push_back({{"name", p.name}, {"predictor", p.predictor}, {"config", p.config}, {"path", p.path},
                     {"eval_path", p.eval_path}, {"command", p.command}, {"top_k", p.top_k}});
+    // Only when set: a config written before the key existed keeps its resolved form and hash.
+    if (p.mode_policy != "all") list.back()["mode_policy"] = p.mode_policy;
   }
   j["predictors"] = std::move(list);
   return j;

@@ -25,7 +25,8 @@ namespace trajfuse::sim {
 //                refuses a record of any other sample);
 //   external     the process `command` (docs/external_predictor.md).
 // top_k 1 scores the fused most probable mode (ADE / FDE, Table 1); top_k > 1
-// fuses every mode (K-mode fusion) and scores minADE_k / minFDE_k.
+// fuses every mode (K-mode fusion) and scores minADE_k / minFDE_k, the modes
+// made by `mode_policy` (fuse --mode-policy: all or diverse, docs/fusion.md).
 struct TransferPredictor {
   std::string name;
   std::string predictor = "context_net";
@@ -34,6 +35,7 @@ struct TransferPredictor {
   std::string command;  // external
   int top_k = 1;
   std::string eval_path;  // file: the evaluation samples' predictions
+  std::string mode_policy = "all";  // top_k > 1 only
   // Entries with the same source share the baseline, its predictions and the
   // fusion models (e.g. context_net top-1 and K = 5): only the scoring differs.
   std::string source_key() const { return predictor + "|" + config + "|" + path + "|" + eval_path + "|" + command; }

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <map>
 
+#include "predictor/errors.hpp"
+
 namespace trajfuse::sim {
 
 namespace fs = std::filesystem;
@@ -52,7 +54,16 @@ std::vector<TransferSource> transfer_sources(const StudyConfig& c, const std::st
     }
     TransferSource& s = sources[it->second];
     s.entries.push_back(i);
-    s.all_modes = s.all_modes || p.top_k > 1;
+    if (p.top_k > 1) {
+      // One fuse per source and seed: its K-mode entries share the output modes.
+      if (s.all_modes && s.mode_policy != p.mode_policy) {
+        throw InputError("transfer entry '" + p.name + "' asks for mode_policy '" + p.mode_policy +
+                         "', an earlier K-mode entry of the same predictor (source '" + s.name + "') for '" +
+                         s.mode_policy + "': they share one fuse output");
+      }
+      s.all_modes = true;
+      s.mode_policy = p.mode_policy;
+    }
   }
   return sources;
 }
@@ -89,6 +100,7 @@ void append_transfer_steps(const StudyConfig& c, const std::string& out_dir, std
                       s.fused(seed), "--quiet"},
                      {s.fused(seed)}};
       if (s.all_modes) fuse.args.push_back("--all-modes");
+      if (s.all_modes && s.mode_policy != "all") fuse.args.insert(fuse.args.end(), {"--mode-policy", s.mode_policy});
       steps.push_back(fuse);
       // evaluate writes timing.json last: it marks a complete evaluation.
       steps.push_back({tag + "-evaluate",

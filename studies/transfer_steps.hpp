@@ -18,6 +18,7 @@ struct TransferSource {
   std::string name;                 // the first entry's name
   std::vector<std::size_t> entries; // indices into StudyTransfer::predictors
   bool all_modes = false;           // some entry scores minADE_k, k > 1: fuse --all-modes
+  std::string mode_policy = "all";  // those entries' fuse --mode-policy (they must agree)
   std::string baseline_model;       // transfer/<name>.context_net.json, or "" (none trained)
   std::string train_heldout;        // its predictions of data/train_heldout.jsonl
   std::string eval;                 // and of data/eval.jsonl

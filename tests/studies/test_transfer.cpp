@@ -69,6 +69,28 @@ TEST(TransferConfig, ShippedTransferConfigReadsAndEveryBadKeyNamesFileLineAndKey
   EXPECT_FALSE(study_config_from_yaml("transfer: {enabled: false}\n", "r.yaml").transfer.enabled);
 }
 
+TEST(TransferConfig, ModePolicyIsStrictAndOneFusePerSourceHasOnePolicy) {
+  const std::string head = "transfer:\n  predictors:\n    - {name: a, predictor: context_net}\n";
+  EXPECT_EQ(transfer_error(head + "    - {name: k, predictor: context_net, top_k: 5, mode_policy: Diverse}\n"),
+            "r.yaml:4: key 'transfer.predictors[1].mode_policy' is 'Diverse', expected all or diverse");
+  EXPECT_EQ(transfer_error(head + "    - {name: k, predictor: context_net, mode_policy: diverse}\n"),
+            "r.yaml:4: key 'transfer.predictors[1].mode_policy' applies to top_k > 1 only");
+  StudyConfig c = study_config_from_yaml(head + "    - {name: k, predictor: context_net, top_k: 5}\n", "r.yaml");
+  EXPECT_EQ(c.transfer.predictors[1].mode_policy, "all");  // the default: every mode fused
+  std::vector<StudyStep> steps;
+  append_transfer_steps(c, "/o", steps);
+  EXPECT_EQ(steps[1].args.back(), "--all-modes");  // no --mode-policy: fuse's default
+  c = study_config_from_yaml(head + "    - {name: k, predictor: context_net, top_k: 5, mode_policy: diverse}\n" +
+                                 "    - {name: k3, predictor: context_net, top_k: 3}\n",
+                             "r.yaml");
+  try {
+    transfer_sources(c, "/o");
+    ADD_FAILURE() << "two policies for one fuse output";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'k3' asks for mode_policy 'all'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TransferConfig, AKModeRowNeedsItsKAmongTheEvaluationsTopK) {
   const StudyConfig c = load_study_config(source_dir() + "/configs/run_transfer.yaml");
   EXPECT_NO_THROW(check_transfer_top_k(c.transfer, {1, 5}, "eval.yaml"));
@@ -101,7 +123,7 @@ TEST(TransferSteps, SourcesShareTrainingAndEverySeedTrainsFusesAndEvaluates) {
   EXPECT_EQ(steps[0].name, "transfer-context_net-seed-0-train-fusion");
   EXPECT_TRUE(has(steps[0], {"--seed", "0", "--out", "/o/transfer/context_net.fusion-seed-0.json"}));
   EXPECT_TRUE(has(steps[0], {"--baseline", "/o/predictions/baseline_train_heldout.jsonl"}));
-  EXPECT_EQ(steps[1].args.back(), "--all-modes");
+  EXPECT_TRUE(has(steps[1], {"--all-modes", "--mode-policy", "diverse"}));  // configs/run_transfer.yaml's K = 5 row
   EXPECT_TRUE(has(steps[2], {"--out", "/o/transfer/context_net.eval-seed-0"}));
   EXPECT_EQ(steps[9].name, "transfer-context_net_no_map_neighbors-train-baseline");
   EXPECT_TRUE(has(steps[9], {"--config", source_dir() + "/configs/context_net_no_map_neighbors.yaml"}));
