@@ -65,6 +65,22 @@ families:
     range: [0.1, 6]
     levels: [3, 2, 1.5, 1, 0.5, 0.25]
     quick_levels: [3, 1, 0.25]
+  turn_across:
+    scenario: ../scenarios/stress_turn_across.yaml
+    description: "In a sparse 50 km/h grid an oncoming car slows to 3.5 m/s and turns left across the ego's lane; the later it enters the junction, the closer the ego is when it crosses."
+    parameter: stressors.ego_events.0.arrival_offset
+    label: "turner's junction entry after the ego's (s)"
+    range: [-6, 0]
+    levels: [-4, -3, -2.5, -2, -1.5, -1]
+    quick_levels: [-4, -2, -1]
+  ramp_merge:
+    scenario: ../scenarios/stress_ramp_merge.yaml
+    description: "A car from the on-ramp, accelerating all along, changes into the ego's lane 30 m ahead of it; the gentler its acceleration, the faster the ego closes on it."
+    parameter: stressors.ego_events.0.merge_accel
+    label: "merger's acceleration (m/s^2)"
+    range: [0.1, 6]
+    levels: [3, 2, 1.5, 1, 0.5, 0.25]
+    quick_levels: [3, 1, 0.25]
 quick:                       # --quick: a first look in under 2 minutes
   seeds: [1, 2]
   variants: [cv, ekf_mean, fused, oracle]

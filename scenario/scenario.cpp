@@ -277,8 +277,9 @@ void validate_scenario(const Scenario& s, const std::string& where) {
     const EgoEvent& e = st.ego_events[i];
     const std::string k = "stressors.ego_events[" + std::to_string(i) + "]";
     if (!s.ego) bad(k, "needs an ego (key 'ego')");
-    if (e.kind != "cut_in" && e.kind != "pull_out" && e.kind != "red_light_runner") {
-      bad(k + ".kind", "must be cut_in, pull_out or red_light_runner");
+    if (e.kind != "cut_in" && e.kind != "pull_out" && e.kind != "red_light_runner" && e.kind != "turn_across" &&
+        e.kind != "ramp_merge") {
+      bad(k + ".kind", "must be cut_in, pull_out, red_light_runner, turn_across or ramp_merge");
     }
     if (!(e.at >= 0)) bad(k + ".at", "must be >= 0");
     if (e.side != "left" && e.side != "right") bad(k + ".side", "must be left or right");
@@ -298,6 +299,15 @@ void validate_scenario(const Scenario& s, const std::string& where) {
     if (!(e.pull_accel > 0 && e.pull_accel <= 6.0)) bad(k + ".pull_accel", "must be in (0, 6] m/s^2");
     if (e.kind == "red_light_runner" && e.route.size() < 2) {
       bad(k + ".route", "needs the crossing approach edge and at least one edge after the junction");
+    }
+    if (!(e.turn_speed > 0 && e.turn_speed <= 15.0)) bad(k + ".turn_speed", "must be in (0, 15] m/s");
+    if (!(e.merge_speed >= 0 && e.merge_speed <= 30.0)) bad(k + ".merge_speed", "must be in [0, 30] m/s");
+    if (!(e.merge_accel > 0 && e.merge_accel <= 6.0)) bad(k + ".merge_accel", "must be in (0, 6] m/s^2");
+    if (e.kind == "turn_across" && e.route.size() < 2) {
+      bad(k + ".route", "needs the oncoming approach edge and the edge it turns into");
+    }
+    if (e.kind == "ramp_merge" && e.route.size() < 2) {
+      bad(k + ".route", "needs the ramp edge and the acceleration lane's edge");
     }
   }
 

@@ -190,7 +190,7 @@ struct AssertiveLaneChanges {
 // "Conflict scenarios"): the harness adds the intruding vehicle itself, so
 // the conflict happens on every seed. Needs an ego.
 struct EgoEvent {
-  std::string kind = "cut_in";  // cut_in | pull_out | red_light_runner
+  std::string kind = "cut_in";  // cut_in | pull_out | red_light_runner | turn_across | ramp_merge
   double at = 10.0;             // s after the ego entered the network (earliest start)
   // cut_in: an intruder enters the lane beside the ego (`side`: left or
   // right, the other one if that does not exist) `behind` m behind it,
@@ -245,6 +245,23 @@ struct EgoEvent {
   // rate from a lower speed (from standstill if it must), so that its
   // acceleration is in its history before the conflict (docs/stress.md).
   double runner_accel = 0.0;
+  // turn_across (docs/scenarios.md): triggered as red_light_runner, a car
+  // is added on `route` (first edge: the ego's oncoming approach, second:
+  // the edge it turns into across the ego's lane), placed to reach the end
+  // of its approach `arrival_offset` s after the ego reaches the end of its
+  // lane, slowing at 2 m/s^2 from the street's speed to `turn_speed` m/s,
+  // and turns through the junction at that speed ignoring right of way.
+  double turn_speed = 5.0;
+  // ramp_merge: once the ego is `trigger_distance` m from the end of its
+  // lane and its next edge is `route`'s second (the acceleration lane's
+  // edge), a car is added on `route` (first edge: the ramp), placed to
+  // reach the end of the ramp at `merge_speed` m/s `arrival_offset` s after
+  // the ego reaches the end of its lane, accelerating at `merge_accel`
+  // m/s^2 all along (up to the main road's limit); on the acceleration lane
+  // it changes into the ego's lane once its rear is `gap` m ahead of the
+  // ego's front (or 60 m before the lane ends), still accelerating.
+  double merge_speed = 10.0;
+  double merge_accel = 1.5;
 };
 
 struct Stressors {

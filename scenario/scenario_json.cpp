@@ -130,6 +130,11 @@ Json stressors_json(const Stressors& st) {
       if (e.arrival_offset != 0.0) events.back()["arrival_offset"] = e.arrival_offset;
       if (e.free_approach) events.back()["free_approach"] = true;
       if (e.runner_accel != 0.0) events.back()["runner_accel"] = e.runner_accel;
+      if (e.kind == "turn_across") events.back()["turn_speed"] = e.turn_speed;
+      if (e.kind == "ramp_merge") {
+        events.back()["merge_speed"] = e.merge_speed;
+        events.back()["merge_accel"] = e.merge_accel;
+      }
       if (e.kind == "pull_out") {
         events.back()["ahead"] = e.ahead;
         events.back()["pull_accel"] = e.pull_accel;

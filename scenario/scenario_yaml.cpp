@@ -193,6 +193,9 @@ void read_stressors(YamlMap m, Stressors& st) {
       e.read("runner_speed", ev.runner_speed);
       e.read("arrival_offset", ev.arrival_offset);
       e.read("runner_accel", ev.runner_accel);
+      e.read("turn_speed", ev.turn_speed);
+      e.read("merge_speed", ev.merge_speed);
+      e.read("merge_accel", ev.merge_accel);
       e.finish();
       st.ego_events.push_back(std::move(ev));
     }

@@ -102,7 +102,8 @@ void EgoEventEngine::on_departed(const std::vector<std::string>& departed) {
   for (State& e : events_) {
     if (e.phase != Phase::inserted) continue;
     if (std::find(departed.begin(), departed.end(), e.id) != departed.end()) {
-      e.phase = e.event.kind == "red_light_runner" ? Phase::running : Phase::approaching;
+      const bool crossing = e.event.kind == "red_light_runner" || e.event.kind == "turn_across";
+      e.phase = crossing ? Phase::running : Phase::approaching;
       e.phase_ms = -1;  // set on the next step
     }
   }
@@ -130,21 +131,26 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
       switch (e.phase) {
         case Phase::approaching:
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
-          if (e.event.kind == "pull_out") Vehicle::setSpeedMode(e.id, kSpeedModeNoAccelLimit);
+          if (e.event.kind == "pull_out" || e.event.kind == "ramp_merge") {
+            Vehicle::setSpeedMode(e.id, kSpeedModeNoAccelLimit);
+          }
           break;
         case Phase::cutting:
           // The lane-change request lives in the vehicle's TraCI influencer,
           // which the state file does not carry: issue it again.
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeCutIn);
           Vehicle::changeLane(e.id, e.target_lane, e.event.lane_change_duration);
-          if (e.event.kind == "pull_out") Vehicle::setSpeedMode(e.id, kSpeedModeNoAccelLimit);
+          if (e.event.kind == "pull_out" || e.event.kind == "ramp_merge") {
+            Vehicle::setSpeedMode(e.id, kSpeedModeNoAccelLimit);
+          }
           break;
         case Phase::braking:
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
           Vehicle::setSpeedMode(e.id, kSpeedModeNoDecelLimit);
           break;
         case Phase::running:
-          Vehicle::setSpeedMode(e.id, runner_speed_mode(e.event));
+          Vehicle::setSpeedMode(e.id, e.event.kind == "turn_across" ? kSpeedModeIgnoreRightOfWay
+                                                                     : runner_speed_mode(e.event));
           break;
         default:
           break;
@@ -165,6 +171,10 @@ void EgoEventEngine::on_step(const SumoSession& session, std::int64_t t_ms, std:
       step_cut_in(session, e, t_ms, step_ms);
     } else if (e.event.kind == "pull_out") {
       step_pull_out(session, e, t_ms, step_ms);
+    } else if (e.event.kind == "turn_across") {
+      step_turn_across(session, e, t_ms, step_ms);
+    } else if (e.event.kind == "ramp_merge") {
+      step_ramp_merge(session, e, t_ms, step_ms);
     } else {
       step_runner(session, e, t_ms, step_ms);
     }
@@ -423,9 +433,12 @@ void EgoEventEngine::step_pull_out(const SumoSession& session, State& e, std::in
 nlohmann::ordered_json EgoEventEngine::counts_json() const {
   nlohmann::ordered_json j{{"cut_in", started_cut_ins_}, {"red_light_runner", started_runners_}, {"skipped", skipped_}};
   // Only where the scenario has one, so the metrics of the others read as before.
-  if (std::any_of(events_.begin(), events_.end(), [](const State& e) { return e.event.kind == "pull_out"; })) {
-    j["pull_out"] = started_pull_outs_;
-  }
+  const auto has = [&](const char* kind) {
+    return std::any_of(events_.begin(), events_.end(), [&](const State& e) { return e.event.kind == kind; });
+  };
+  if (has("pull_out")) j["pull_out"] = started_pull_outs_;
+  if (has("turn_across")) j["turn_across"] = started_turns_;
+  if (has("ramp_merge")) j["ramp_merge"] = started_merges_;
   return j;
 }
 

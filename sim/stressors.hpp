@@ -98,7 +98,7 @@ class EgoEventEngine {
   void reapply(const SumoSession& session) const;
 
   // {"cut_in": started, "red_light_runner": started, "skipped": n}, plus
-  // "pull_out": started where the scenario has one
+  // "pull_out", "turn_across", "ramp_merge": started where the scenario has one
   nlohmann::ordered_json counts_json() const;
   bool empty() const { return events_.empty(); }
 
@@ -112,16 +112,20 @@ class EgoEventEngine {
     double speed = 0.0;         // m/s held (approach, cut) or at the start of braking
     int target_lane = 0;
     std::int64_t target_ms = 0;  // pull_out: when its lane change began
-    double start_speed = 0.0;    // red_light_runner: m/s it is added at (below `speed` with runner_accel)
+    double start_speed = 0.0;    // red_light_runner, turn_across, ramp_merge: m/s it is added at
   };
   void step_cut_in(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void step_runner(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void step_pull_out(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
+  // sim/ego_events_turn_merge.cpp
+  void step_turn_across(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
+  void step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void release(const SumoSession& session, State& e) const;
 
   std::vector<State> events_;
   std::string ego_, type_;
   std::size_t started_cut_ins_ = 0, started_runners_ = 0, started_pull_outs_ = 0, skipped_ = 0;
+  std::size_t started_turns_ = 0, started_merges_ = 0;
 };
 
 }  // namespace trajfuse::sim

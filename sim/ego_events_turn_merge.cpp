@@ -1,0 +1,204 @@
+// Two scripted conflicts of the stress families (docs/scenarios.md "Scripted
+// conflicts", docs/stress.md): a car turning across the ego's path at a
+// junction (turn_across) and an accelerating merger from an on-ramp
+// (ramp_merge). Apart from ego_events.cpp to keep both files small; the
+// state machine and its phases are the same (sim/stressors.hpp).
+#include <libsumo/libsumo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "formats/time_ms.hpp"
+#include "sim/lane_graph.hpp"
+#include "sim/stressors.hpp"
+
+namespace trajfuse::sim {
+
+namespace {
+
+using libsumo::Vehicle;
+
+// m/s^2 a turner slows at from the street's speed to its turning speed:
+// a gentle braking, so that the slowing is in its history before the turn.
+constexpr double kTurnApproachDecel = 2.0;
+// A turner or merger is released to SUMO at the latest this long after it was added.
+constexpr std::int64_t kTurnMergeHoldMs = 15000;
+// A merger is scripted this long after its lane change began.
+constexpr std::int64_t kMergeChangeHoldMs = 5000;
+// m before the acceleration lane's end a merger changes lanes whatever the gap.
+constexpr double kMergeLaneEndRoom = 60.0;
+// No lane changes of its own while the script drives the merger (cf. ego_events.cpp).
+constexpr int kMergerLaneChangeModeNone = 0;
+// Speed mode of a merger: safe speed and max deceleration kept, its type's
+// acceleration limit lifted (kSpeedModeNoAccelLimit), as for pull_out.
+constexpr int kMergerSpeedMode = kSpeedModeNoAccelLimit;
+
+std::string fixed3(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+// The ego's time to the end of its lane, or < 0 where it is not a fair guess
+// (on a junction, or slower than half its lane's speed).
+double ego_time_to_lane_end(const std::string& ego, double max_distance, double* distance) {
+  const std::string lane = Vehicle::getLaneID(ego);
+  if (is_internal_lane(lane)) return -1.0;
+  const double d = libsumo::Lane::getLength(lane) - Vehicle::getLanePosition(ego);
+  const double v = Vehicle::getSpeed(ego);
+  if (d > max_distance || v < 0.5 * libsumo::Lane::getMaxSpeed(lane)) return -1.0;
+  *distance = d;
+  return d / v;
+}
+
+}  // namespace
+
+// turn_across: triggered as a red-light runner (the ego with green,
+// `trigger_distance` m from the end of its lane, and that lane ending at the
+// junction the turner's approach leads into). The turner comes towards the
+// ego on its approach (route[0]), slowing at kTurnApproachDecel from the
+// street's speed to `turn_speed`, reaches the end of its approach
+// `arrival_offset` s after the ego reaches the end of its lane and turns
+// across the ego's lane along SUMO's internal lane, at `turn_speed`, ignoring
+// the right of way it owes the ego. Its slowing and its yaw rate building up
+// along the turn are in its history before it is in the ego's lane.
+void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std::int64_t t_ms,
+                                      std::int64_t step_ms) {
+  const EgoEvent& ev = e.event;
+  session.call(e.id, "scripting a car turning across the ego's path", [&] {
+    switch (e.phase) {
+      case Phase::waiting: {
+        double d_ego = 0.0;
+        const double t_ego = ego_time_to_lane_end(ego_, ev.trigger_distance, &d_ego);
+        if (t_ego < 0.0) return;
+        const auto tls = Vehicle::getNextTLS(ego_);
+        // With a signal the ego must have green (the turner's green is then permissive: it owes the ego the way).
+        if (!tls.empty() && tls.front().state != 'G' && tls.front().state != 'g') return;
+        const std::string approach = ev.route.front() + "_0";
+        const auto ego_end = libsumo::Lane::getShape(Vehicle::getLaneID(ego_)).value.back();
+        const auto turner_end = libsumo::Lane::getShape(approach).value.back();
+        if (std::hypot(ego_end.x - turner_end.x, ego_end.y - turner_end.y) > 30.0) return;
+        const double length = libsumo::Lane::getLength(approach);
+        const double arrive = std::max(0.0, t_ego + ev.arrival_offset);
+        // Slowing from v0 (at most the street's speed) to turn_speed, reached at the end of the approach.
+        const double v0 = std::min(libsumo::Lane::getMaxSpeed(approach), ev.turn_speed + kTurnApproachDecel * arrive);
+        const double t_dec = std::max(0.0, (v0 - ev.turn_speed) / kTurnApproachDecel);
+        const double travel = v0 * t_dec - 0.5 * kTurnApproachDecel * t_dec * t_dec + ev.turn_speed * (arrive - t_dec);
+        const double pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
+        libsumo::Route::add(e.id + "_route", ev.route);
+        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", fixed3(pos), fixed3(std::max(0.0, v0)));
+        e.speed = ev.turn_speed;
+        e.start_speed = std::max(ev.turn_speed, v0);
+        e.phase = Phase::inserted;
+        e.phase_ms = t_ms;
+        ++started_turns_;
+        return;
+      }
+      case Phase::inserted:
+        return;  // waits for its departure (on_departed)
+      case Phase::running: {
+        if (e.phase_ms < 0) {
+          e.phase_ms = t_ms;
+          Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay);
+          Vehicle::setLaneChangeMode(e.id, kMergerLaneChangeModeNone);
+        }
+        // Released once it is on the edge it turned into (past the ego's lane), or after the hold.
+        const bool turned = Vehicle::getRoadID(e.id) == ev.route[1];
+        if (turned || t_ms >= e.phase_ms + kTurnMergeHoldMs) {
+          release(session, e);
+          return;
+        }
+        // setSpeed commands the coming step, so aim at t + step.
+        const double elapsed = static_cast<double>(t_ms + step_ms - e.phase_ms) / 1000.0;
+        Vehicle::setSpeed(e.id, std::max(e.speed, e.start_speed - kTurnApproachDecel * elapsed));
+        return;
+      }
+      default:
+        return;
+    }
+  });
+}
+
+// ramp_merge: once the ego is `trigger_distance` m from the end of its lane
+// and its next edge is route[1] (the edge with the acceleration lane, lane
+// 0), a car is added on the ramp (route[0]) accelerating at `merge_accel`,
+// placed to reach the end of the ramp at `merge_speed` `arrival_offset` s
+// after the ego reaches the end of its lane; it keeps accelerating (up to the
+// main road's limit) and, on the acceleration lane, changes into the ego's
+// lane once its rear is `gap` m ahead of the ego's front or kMergeLaneEndRoom
+// before the acceleration lane ends. Its acceleration is in its history.
+void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms,
+                                     std::int64_t step_ms) {
+  const EgoEvent& ev = e.event;
+  session.call(e.id, "scripting a merger from the on-ramp", [&] {
+    const auto accelerate = [&] {
+      const double elapsed = static_cast<double>(t_ms + step_ms - e.phase_ms) / 1000.0;
+      Vehicle::setSpeed(e.id, std::min(e.speed, e.start_speed + ev.merge_accel * elapsed));
+    };
+    switch (e.phase) {
+      case Phase::waiting: {
+        double d_ego = 0.0;
+        const double t_ego = ego_time_to_lane_end(ego_, ev.trigger_distance, &d_ego);
+        if (t_ego < 0.0) return;
+        const auto route = Vehicle::getRoute(ego_);
+        const int at = Vehicle::getRouteIndex(ego_);
+        if (at < 0 || at + 1 >= static_cast<int>(route.size()) || route[at + 1] != ev.route[1]) return;
+        const std::string ramp = ev.route.front() + "_0";
+        const double length = libsumo::Lane::getLength(ramp);
+        const double arrive = std::max(0.0, t_ego + ev.arrival_offset);
+        const double v0 = std::max(0.0, ev.merge_speed - ev.merge_accel * arrive);
+        const double t_acc = (ev.merge_speed - v0) / ev.merge_accel;  // from v0 to merge_speed
+        const double travel = v0 * t_acc + 0.5 * ev.merge_accel * t_acc * t_acc + ev.merge_speed * (arrive - t_acc);
+        const double pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
+        libsumo::Route::add(e.id + "_route", ev.route);
+        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", fixed3(pos), fixed3(v0));
+        e.speed = libsumo::Lane::getMaxSpeed(ev.route[1] + "_1");  // the main road's limit
+        e.start_speed = v0;
+        e.target_lane = 1;
+        e.phase = Phase::inserted;
+        e.phase_ms = t_ms;
+        ++started_merges_;
+        return;
+      }
+      case Phase::inserted:
+        return;  // waits for its departure (on_departed)
+      case Phase::approaching: {
+        if (e.phase_ms < 0) {  // departed: the acceleration is timed from now
+          e.phase_ms = t_ms;
+          Vehicle::setLaneChangeMode(e.id, kMergerLaneChangeModeNone);
+          Vehicle::setSpeedMode(e.id, kMergerSpeedMode);
+          if (ev.merge_accel > Vehicle::getAccel(e.id)) Vehicle::setAccel(e.id, ev.merge_accel);
+        }
+        accelerate();
+        const std::string lane = Vehicle::getLaneID(e.id);
+        if (Vehicle::getRoadID(e.id) == ev.route[1] && Vehicle::getRoadID(ego_) == ev.route[1]) {
+          const double p = Vehicle::getLanePosition(e.id);
+          const double gap = p - Vehicle::getLength(e.id) - Vehicle::getLanePosition(ego_);
+          const bool lane_end = p >= libsumo::Lane::getLength(lane) - kMergeLaneEndRoom;
+          if (gap <= ev.gap || lane_end) {
+            e.target_lane = Vehicle::getLaneIndex(ego_);
+            Vehicle::setLaneChangeMode(e.id, kLaneChangeModeCutIn);
+            Vehicle::changeLane(e.id, e.target_lane, ev.lane_change_duration);
+            e.phase = Phase::cutting;
+            e.target_ms = t_ms;
+            return;
+          }
+        }
+        if (t_ms - e.phase_ms > kTurnMergeHoldMs) release(session, e);
+        return;
+      }
+      case Phase::cutting:
+        if (t_ms >= e.target_ms + kMergeChangeHoldMs) {
+          release(session, e);
+          return;
+        }
+        accelerate();
+        return;
+      default:
+        return;
+    }
+  });
+}
+
+}  // namespace trajfuse::sim
