@@ -75,7 +75,7 @@ families:
     quick_levels: [-4, -2, -1]
   ramp_merge:
     scenario: ../scenarios/stress_ramp_merge.yaml
-    description: "A car from the on-ramp, accelerating all along, changes into the ego's lane 30 m ahead of it; the gentler its acceleration, the faster the ego closes on it."
+    description: "A car from the on-ramp, accelerating all along, changes into the ego's lane 20 m ahead of it; the gentler its acceleration, the faster the ego closes on it."
     parameter: stressors.ego_events.0.merge_accel
     label: "merger's acceleration (m/s^2)"
     range: [0.1, 6]

@@ -259,7 +259,7 @@ struct EgoEvent {
   // the ego reaches the end of its lane, accelerating at `merge_accel`
   // m/s^2 all along (up to the main road's limit); on the acceleration lane
   // it changes into the ego's lane once its rear is `gap` m ahead of the
-  // ego's front (or 60 m before the lane ends), still accelerating.
+  // ego's front (or 130 m before the lane ends), still accelerating.
   double merge_speed = 10.0;
   double merge_accel = 1.5;
 };

@@ -26,8 +26,11 @@ constexpr double kTurnApproachDecel = 2.0;
 constexpr std::int64_t kTurnMergeHoldMs = 15000;
 // A merger is scripted this long after its lane change began.
 constexpr std::int64_t kMergeChangeHoldMs = 5000;
-// m before the acceleration lane's end a merger changes lanes whatever the gap.
-constexpr double kMergeLaneEndRoom = 60.0;
+// m before the acceleration lane's end a merger changes lanes whatever the
+// gap: before SUMO starts braking it for the lane's end (from about v^2 / (2
+// b) = 100 m at 30 m/s and the car's 4.5 m/s^2; measured with 60 m: a
+// merger at 30 m/s braked to 17 m/s before its change, seed 7).
+constexpr double kMergeLaneEndRoom = 130.0;
 // No lane changes of its own while the script drives the merger (cf. ego_events.cpp).
 constexpr int kMergerLaneChangeModeNone = 0;
 // Speed mode of a merger: safe speed and max deceleration kept, its type's
@@ -126,7 +129,7 @@ void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std:
 // placed to reach the end of the ramp at `merge_speed` `arrival_offset` s
 // after the ego reaches the end of its lane; it keeps accelerating (up to the
 // main road's limit) and, on the acceleration lane, changes into the ego's
-// lane once its rear is `gap` m ahead of the ego's front or kMergeLaneEndRoom
+// lane once its rear is `gap` m ahead of the ego's front or kMergeLaneEndRoom m
 // before the acceleration lane ends. Its acceleration is in its history.
 void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms,
                                      std::int64_t step_ms) {

@@ -19,20 +19,22 @@ namespace {
 
 using test::TempDir;
 
+constexpr double kPiTest = 3.14159265358979;
+
 struct TrackRow {
-  double t = 0, x = 0, y = 0, speed = 0, accel = 0;
+  double t = 0, x = 0, y = 0, heading = 0, speed = 0, accel = 0;
   std::string lane;
 };
 
 // Every recorded row of one agent in tracks.csv, in time order (read by
 // header name with the project's CSV reader).
 std::vector<TrackRow> agent_rows(const std::string& tracks_csv, const std::string& agent) {
-  const CsvTable table(tracks_csv, {"agent", "t", "x", "y", "speed", "accel", "lane"});
+  const CsvTable table(tracks_csv, {"agent", "t", "x", "y", "heading", "speed", "accel", "lane"});
   std::vector<TrackRow> rows;
   for (std::size_t i = 0; i < table.size(); ++i) {
     if (table.text(i, "agent") != agent) continue;
-    rows.push_back({table.number(i, "t"), table.number(i, "x"), table.number(i, "y"), table.number(i, "speed"),
-                    table.number(i, "accel"), table.text(i, "lane")});
+    rows.push_back({table.number(i, "t"), table.number(i, "x"), table.number(i, "y"), table.number(i, "heading"),
+                    table.number(i, "speed"), table.number(i, "accel"), table.text(i, "lane")});
   }
   return rows;
 }
@@ -179,6 +181,108 @@ TEST(StressEvents, AnAcceleratingRedLightRunnerAcceleratesAtTheScriptedRate) {
   }
   EXPECT_GE(accelerating, 4) << "from about 2 m/s to the street's 20 m/s at 6 m/s^2 takes 3 s";
   EXPECT_EQ(r.metrics.at("collisions").get<int>(), 0);
+}
+
+// turn_across: the oncoming car slows at 2 m/s^2 (2 Hz rows: 1 m/s per row)
+// to its 3.5 m/s turning speed, which it holds through the junction, and
+// turns left through a quarter turn (heading -pi to -pi/2) across the ego's
+// lane; its yaw rate builds up over the first rows of the turn, and it has
+// been turning for 2 s or more before its centre is in the ego's lane (the
+// turn's arc, about 12 m at 3.5 m/s, is 3.5 s long). The later it enters the
+// junction, the harder: seed 1, cv survives -2.5 s and not -2, ekf_mean, which
+// extrapolates the yaw rate, survives -2 (measured, docs/stress.md "Measured").
+TEST(StressEvents, ATurnerAcrossTheEgosPathSlowsTurnsWithBuildingYawRateAndItsTimingMovesTheOutcome) {
+  TempDir d;
+  const CliRun r = closed_loop(d, "stress_turn_across", 1, "cv", "--set stressors.ego_events.0.arrival_offset=-2.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.metrics.at("ego_events").at("turn_across").get<int>(), 1);
+  EXPECT_EQ(r.metrics.at("collisions").get<int>(), 0);
+  const auto rows = agent_rows(d.file("tracks.csv"), "ego_conflict_0");
+  ASSERT_GE(rows.size(), 8u);
+  int slowing = 0;
+  std::size_t first_turn = 0;  // first row on the junction
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].lane.front() == ':') {
+      first_turn = i;
+      break;
+    }
+    if (std::abs(rows[i - 1].speed - rows[i].speed - 1.0) < 0.05) ++slowing;
+  }
+  EXPECT_GE(slowing, 3) << "slows at 2 m/s^2 on its approach for 1.5 s or more";
+  ASSERT_GT(first_turn, 0u) << "never on the junction";
+  EXPECT_NEAR(std::abs(rows[first_turn - 1].heading), kPiTest, 0.01) << "comes straight towards the ego (west)";
+  std::size_t in_ego_lane = 0, turned = 0;
+  for (std::size_t i = first_turn; i < rows.size(); ++i) {
+    if (rows[i].lane.front() == ':') {
+      EXPECT_NEAR(rows[i].speed, 3.5, 0.05);
+    }
+    if (in_ego_lane == 0 && rows[i].y < 150.0) in_ego_lane = i;  // the ego's lane: y 146.8-150 (r1 at y = 150)
+    if (turned == 0 && rows[i].lane.front() != ':') turned = i;
+  }
+  ASSERT_GT(in_ego_lane, 0u);
+  ASSERT_GT(turned, 0u);
+  EXPECT_GE(rows[in_ego_lane].t - rows[first_turn - 1].t, 2.0) << "turning for 2 s before it is in the ego's lane";
+  ASSERT_LT(turned + 1, rows.size());
+  EXPECT_NEAR(rows[turned + 1].heading, -kPiTest / 2, 0.1) << "a quarter turn: it leaves southwards";
+  // The yaw rate builds up: the heading changes more in each of the turn's first three rows than in the one before.
+  const auto dh = [&](std::size_t i) { return std::abs(rows[i].heading - rows[i - 1].heading); };
+  EXPECT_GT(dh(first_turn), 0.01);
+  EXPECT_GT(dh(first_turn + 2), dh(first_turn));
+  EXPECT_GT(dh(first_turn + 4), dh(first_turn + 2));
+
+  TempDir c2, k2;
+  const CliRun c = closed_loop(c2, "stress_turn_across", 1, "cv", "--set stressors.ego_events.0.arrival_offset=-2");
+  const CliRun k = closed_loop(k2, "stress_turn_across", 1, "ekf_mean", "--set stressors.ego_events.0.arrival_offset=-2");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  EXPECT_GE(c.metrics.at("collisions").get<int>(), 1);
+  EXPECT_EQ(k.metrics.at("collisions").get<int>(), 0);
+}
+
+// ramp_merge: the merger accelerates at merge_accel all along (2 Hz rows:
+// 0.5 s x 1 m/s^2 = 0.5 m/s per row on the ramp and the acceleration lane),
+// reaches the acceleration lane at merge_speed (10 m/s) 4 s before the ego
+// reaches the end of its lane (arrival_offset -4; the ego, at its 31 m/s
+// before it sees the merger, enters the merge edge 4 s after it, +-0.5 s for
+// the 2 Hz rows), then changes into the ego's lane ahead of it. The gentler
+// the acceleration, the faster the ego closes on it: seed 1, cv survives 3
+// m/s^2 and not 0.5 (measured, docs/stress.md "Measured").
+TEST(StressEvents, AnOnRampMergerAcceleratesIntoTheEgosLaneAndItsAccelerationMovesTheOutcome) {
+  TempDir d;
+  const CliRun r = closed_loop(d, "stress_ramp_merge", 1, "cv", "--set stressors.ego_events.0.merge_accel=1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.metrics.at("ego_events").at("ramp_merge").get<int>(), 1);
+  const auto rows = agent_rows(d.file("tracks.csv"), "ego_conflict_0");
+  ASSERT_GE(rows.size(), 4u);
+  int accelerating = 0;
+  double t_merge = -1;  // its first row on the merge edge
+  for (std::size_t i = 1; i < rows.size() && rows[i].lane != "merge_1"; ++i) {
+    if (std::abs(rows[i].speed - rows[i - 1].speed - 0.5) < 0.05) ++accelerating;
+    if (t_merge < 0 && rows[i].lane == "merge_0") {
+      t_merge = rows[i].t;
+      EXPECT_NEAR(rows[i].speed, 10.0, 0.6) << "reaches the acceleration lane at merge_speed";
+    }
+  }
+  EXPECT_GE(accelerating, 4) << "accelerates at 1 m/s^2 for 2 s or more before it changes lanes";
+  ASSERT_GT(t_merge, 0);
+  double t_ego = -1;
+  for (const auto& e : agent_rows(d.file("tracks.csv"), "ego")) {
+    if (e.lane == "merge_1") {
+      t_ego = e.t;
+      break;
+    }
+  }
+  EXPECT_NEAR(t_ego - t_merge, 4.0, 0.75);
+  EXPECT_GE(ticks_ahead_in_ego_lane(d.file("tracks.csv")), 2);  // then in the ego's lane, ahead of it
+
+  TempDir easy, hard;
+  const CliRun e = closed_loop(easy, "stress_ramp_merge", 1, "cv", "--set stressors.ego_events.0.merge_accel=3");
+  const CliRun h = closed_loop(hard, "stress_ramp_merge", 1, "cv", "--set stressors.ego_events.0.merge_accel=0.5");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  EXPECT_EQ(e.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(ticks_ahead_in_ego_lane(easy.file("tracks.csv")), 2);  // the easy level had its merge too
+  EXPECT_GE(h.metrics.at("collisions").get<int>(), 1);
 }
 
 }  // namespace

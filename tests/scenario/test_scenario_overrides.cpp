@@ -115,6 +115,28 @@ TEST(ScenarioOverrides, RunnerAccelAndPullOutKeysAreChecked) {
   EXPECT_THROW(load_scenario_with_overrides(pull, {parse_override("stressors.ego_events.0.kind=pull_in")}), InputError);
 }
 
+// The keys of the turner and of the on-ramp merger (issue 20, stress families
+// turn_across and ramp_merge), checked the same way.
+TEST(ScenarioOverrides, TurnAcrossAndRampMergeKeysAreChecked) {
+  const std::string turn = source_dir() + "/scenarios/stress_turn_across.yaml";
+  const Scenario t = load_scenario_with_overrides(turn, {parse_override("stressors.ego_events.0.arrival_offset=-2.5")});
+  EXPECT_EQ(t.stressors.ego_events[0].kind, "turn_across");
+  EXPECT_EQ(t.stressors.ego_events[0].arrival_offset, -2.5);
+  EXPECT_EQ(t.stressors.ego_events[0].turn_speed, 3.5);
+  EXPECT_THROW(load_scenario_with_overrides(turn, {parse_override("stressors.ego_events.0.turn_speed=0")}), InputError);
+  EXPECT_THROW(load_scenario_with_overrides(turn, {parse_override("stressors.ego_events.0.route=[r1c2-r1c1]")}),
+               InputError);
+  const std::string merge = source_dir() + "/scenarios/stress_ramp_merge.yaml";
+  const Scenario m = load_scenario_with_overrides(merge, {parse_override("stressors.ego_events.0.merge_accel=1.5")});
+  EXPECT_EQ(m.stressors.ego_events[0].kind, "ramp_merge");
+  EXPECT_EQ(m.stressors.ego_events[0].merge_accel, 1.5);
+  EXPECT_EQ(m.stressors.ego_events[0].merge_speed, 10.0);
+  EXPECT_EQ(m.stressors.ego_events[0].gap, 20.0);
+  EXPECT_THROW(load_scenario_with_overrides(merge, {parse_override("stressors.ego_events.0.merge_accel=0")}), InputError);
+  EXPECT_THROW(load_scenario_with_overrides(merge, {parse_override("stressors.ego_events.0.merge_speed=31")}),
+               InputError);
+}
+
 TEST(ClosedLoopSetOption, UnknownKeyExitsTwoNamingTheKey) {
   const auto r = run_cli("closed-loop --scenario " + brake() +
                          " --seeds 1 --predictor cv --set stressors.ego_events.0.brake_decl=5 --out /tmp/unused-cl-set");
