@@ -335,7 +335,10 @@ std::vector<Point2> observed_positions(const Track& track, const PerceptionConfi
   std::vector<Point2> out;
   out.reserve(track.points.size());
   for (std::size_t i = 0; i < track.points.size(); ++i) {
-    const std::uint64_t c = 3 * static_cast<std::uint64_t>(i);
+    // Keyed by the point's time, not its index: `trajfuse live` trims its
+    // tracks to a rolling window, and the same past point must be perceived
+    // the same at every tick (an index shifts as the window slides).
+    const std::uint64_t c = 3 * static_cast<std::uint64_t>(track.points[i].t_ms);
     if (i > 0 && perception.drop_probability > 0 && unit_uniform(key, c + 2) < perception.drop_probability) {
       out.push_back(out.back());
       continue;

@@ -228,6 +228,23 @@ TEST(Windows, NoiseIsReproducibleFromTheSeedAndDiffersAcrossSeeds) {
   EXPECT_NE(observed_positions(tracks[0], p, 1), observed_positions(tracks[0], p, 2));
 }
 
+TEST(Windows, APointIsPerceivedTheSameWhateverPartOfItsTrackIsGiven) {
+  // `trajfuse live` keeps a rolling window of each track: the noise of a past
+  // point must not move when older points leave the window.
+  const Track full = make_track("a", 0, 40, cruise);
+  Track tail = full;
+  tail.points.erase(tail.points.begin(), tail.points.begin() + 13);
+  PerceptionConfig p;
+  p.position_sigma = 0.2;
+  const auto whole = observed_positions(full, p, 3);
+  const auto part = observed_positions(tail, p, 3);
+  ASSERT_EQ(part.size(), whole.size() - 13);
+  for (std::size_t i = 0; i < part.size(); ++i) {
+    EXPECT_EQ(part[i], whole[i + 13]) << i;
+    EXPECT_NE(part[i], Point2(tail.points[i].x, tail.points[i].y)) << i;  // noise was added
+  }
+}
+
 TEST(Windows, DroppedObservationsRepeatTheLastDeliveredOne) {
   Track tr = make_track("a", 0, 4000, cruise);
   PerceptionConfig p;
