@@ -24,6 +24,10 @@ const ValueRule* broken_rule(const std::vector<ValueRule>& rules, double x) {
   return nullptr;
 }
 
+std::string line_text(const YAML::Node& n) {
+  return n.Mark().line >= 0 ? ":" + std::to_string(n.Mark().line + 1) : "";
+}
+
 std::string choice_list(const std::vector<std::string>& choices) {
   std::string out;
   for (std::size_t i = 0; i < choices.size(); ++i) {
@@ -90,7 +94,8 @@ struct ConfigKeys::Section {
     std::string name;
     std::unique_ptr<Entry> entry;      // a key of this section, or
     std::unique_ptr<Section> section;  // a declared sub-section, or
-    SectionRead section_read;          // a sub-section read by its owner
+    SectionRead section_read;          // a sub-section read by its owner, or
+    Check check;                       // a rule across the keys read before it
   };
   std::vector<Item> items;
 
@@ -98,7 +103,7 @@ struct ConfigKeys::Section {
     for (auto& it : items) {
       if (it.section && it.name == name) return it.section.get();
     }
-    items.push_back(Item{name, nullptr, std::make_unique<Section>(), nullptr});
+    items.push_back(Item{name, nullptr, std::make_unique<Section>(), nullptr, nullptr});
     return items.back().section.get();
   }
 };
@@ -106,16 +111,25 @@ struct ConfigKeys::Section {
 ConfigKeys::ConfigKeys() : root_(std::make_unique<Section>()) {}
 ConfigKeys::~ConfigKeys() = default;
 
-ConfigKeys& ConfigKeys::add_entry(const std::string& path, Entry entry) {
+// The section named by the dotted components of path[0, end), created as needed.
+ConfigKeys::Section* ConfigKeys::section_at(const std::string& path, std::size_t end) {
   Section* s = root_.get();
   std::size_t start = 0;
-  for (std::size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
+  while (start < end) {
+    std::size_t dot = path.find('.', start);
+    if (dot == std::string::npos || dot > end) dot = end;
     s = s->child(path.substr(start, dot - start));
     start = dot + 1;
   }
+  return s;
+}
+
+ConfigKeys& ConfigKeys::add_entry(const std::string& path, Entry entry) {
+  const std::size_t dot = path.rfind('.');
+  Section* s = section_at(path, dot == std::string::npos ? 0 : dot);
   entry.path = path;
-  entry.key = path.substr(start);
-  s->items.push_back(Section::Item{entry.key, std::make_unique<Entry>(std::move(entry)), nullptr, nullptr});
+  entry.key = dot == std::string::npos ? path : path.substr(dot + 1);
+  s->items.push_back(Section::Item{entry.key, std::make_unique<Entry>(std::move(entry)), nullptr, nullptr, nullptr});
   entries_.push_back(s->items.back().entry.get());
   return *this;
 }
@@ -205,14 +219,64 @@ ConfigKeys& ConfigKeys::add_custom(const std::string& path, CustomRead read) {
 }
 
 ConfigKeys& ConfigKeys::add_section(const std::string& path, SectionRead read) {
-  Section* s = root_.get();
-  std::size_t start = 0;
-  for (std::size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
-    s = s->child(path.substr(start, dot - start));
-    start = dot + 1;
-  }
-  s->items.push_back(Section::Item{path.substr(start), nullptr, nullptr, std::move(read)});
+  const std::size_t dot = path.rfind('.');
+  Section* s = section_at(path, dot == std::string::npos ? 0 : dot);
+  s->items.push_back(Section::Item{dot == std::string::npos ? path : path.substr(dot + 1), nullptr, nullptr,
+                                   std::move(read), nullptr});
   return *this;
+}
+
+ConfigKeys& ConfigKeys::add_check(const std::string& section_path, Check check) {
+  Section* s = section_at(section_path, section_path.size());
+  s->items.push_back(Section::Item{"", nullptr, nullptr, nullptr, std::move(check)});
+  return *this;
+}
+
+ConfigKeys& ConfigKeys::add_list(const std::string& path, EntryKeys declare, EntriesRule rule) {
+  return add_entries(path, false, std::move(declare), std::move(rule));
+}
+
+ConfigKeys& ConfigKeys::add_map(const std::string& path, EntryKeys declare, EntriesRule rule) {
+  return add_entries(path, true, std::move(declare), std::move(rule));
+}
+
+ConfigKeys& ConfigKeys::add_entries(const std::string& path, bool is_map, EntryKeys declare, EntriesRule rule) {
+  if (rule.not_entries.empty()) {
+    rule.not_entries = is_map ? "must be a mapping of names to entries" : "must be a list of entries";
+  }
+  Entry e;
+  e.read = [is_map, declare = std::move(declare), rule = std::move(rule)](YamlMap& m, const std::string& k) {
+    if (!m.has(k)) {
+      if (!rule.missing.empty()) m.fail(k, rule.missing);
+      if (rule.min_entries > 0) m.fail(k, rule.not_entries);
+      return;
+    }
+    const YAML::Node n = m.raw(k);
+    if (n.IsNull() && rule.min_entries == 0) return;
+    if ((is_map ? !n.IsMap() : !n.IsSequence()) || n.size() < rule.min_entries) m.fail(k, rule.not_entries);
+    // One table per entry: it binds the entry's own object, and its errors
+    // carry the entry's key path.
+    auto read_one = [&](const YAML::Node& node, const EntryInfo& info) {
+      YamlMap map(node, m.file(), info.path);
+      ConfigKeys keys;
+      declare(keys, info);
+      keys.read_into(map);
+      map.finish();
+      keys.check_values(info.where, info.path + ".");
+    };
+    std::size_t i = 0;
+    if (is_map) {
+      for (const auto& kv : n) {
+        const std::string name = kv.first.as<std::string>();
+        read_one(kv.second, EntryInfo{i++, name, m.key_path(k) + "." + name, m.file() + line_text(kv.first)});
+      }
+    } else {
+      for (; i < n.size(); ++i) {
+        read_one(n[i], EntryInfo{i, "", m.key_path(k) + "[" + std::to_string(i) + "]", m.file() + line_text(n[i])});
+      }
+    }
+  };
+  return add_entry(path, std::move(e));
 }
 
 void ConfigKeys::read_section(YamlMap& map, const Section& section) const {
@@ -228,9 +292,11 @@ void ConfigKeys::read_section(YamlMap& map, const Section& section) const {
       YamlMap child = map.child(it.name);
       read_section(child, *it.section);
       child.finish();
-    } else {
+    } else if (it.section_read) {
       YamlMap child = map.child(it.name);
       it.section_read(child);
+    } else {
+      it.check(map);
     }
   }
 }
@@ -245,11 +311,13 @@ void ConfigKeys::read(const YAML::Node& root, const std::string& file) {
   validate(file);
 }
 
-void ConfigKeys::validate(const std::string& where) const {
+void ConfigKeys::validate(const std::string& where) const { check_values(where, ""); }
+
+void ConfigKeys::check_values(const std::string& where, const std::string& prefix) const {
   for (const Entry* e : entries_) {
     if (!e->broken) continue;
     const std::string what = e->broken();
-    if (!what.empty()) throw InputError(where + ": key '" + e->path + "' " + what);
+    if (!what.empty()) throw InputError(where + ": key '" + prefix + e->path + "' " + what);
   }
 }
 

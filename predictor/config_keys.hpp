@@ -38,6 +38,26 @@ ValueRule half_open_unit();                  // [0, 1)
 ValueRule closed_unit();                     // [0, 1]
 ValueRule rule(std::function<bool(double)> ok, std::string what);
 
+// One entry of a list or map of entries: its index (document order), its
+// name (a map's key, "" in a list), its key path ("gate[2]",
+// "families.cut_in") and where it stands ("file:line" of the entry, of its
+// name for a map).
+struct ConfigEntryInfo {
+  std::size_t index = 0;
+  std::string name;
+  std::string path;
+  std::string where;
+};
+// The shape a list or map of entries must have. `not_entries` is what an
+// error says when the value is not a list (map) or has fewer than
+// `min_entries` entries ("" = a generic wording); `missing`, when not "",
+// makes the key required and is what its absence says.
+struct ConfigEntriesRule {
+  std::string not_entries;
+  std::size_t min_entries = 0;
+  std::string missing;
+};
+
 class ConfigKeys {
  public:
   using Rules = std::vector<ValueRule>;
@@ -46,6 +66,18 @@ class ConfigKeys {
   using CustomRead = std::function<void(YamlMap& map, const std::string& key)>;
   // Reads a whole section itself (it must finish() the map).
   using SectionRead = std::function<void(YamlMap& section)>;
+  // A rule across keys of one section, run where it is declared (after the
+  // keys declared before it are read); it reports through section.fail(), so
+  // the error has the file, line and key path. Reading only: validate() of a
+  // config built in code does not run it.
+  using Check = std::function<void(YamlMap& section)>;
+
+  using EntryInfo = ConfigEntryInfo;
+  using EntriesRule = ConfigEntriesRule;
+  // Declares the keys of one entry into `keys`, bound to an object the
+  // callback owns (say list.emplace_back()); it may throw InputError naming
+  // entry.where (a bad name, say).
+  using EntryKeys = std::function<void(ConfigKeys& keys, const EntryInfo& entry)>;
 
   ConfigKeys();
   ~ConfigKeys();
@@ -71,6 +103,15 @@ class ConfigKeys {
   ConfigKeys& add_choice(const std::string& path, std::string& value, std::vector<std::string> choices);
   ConfigKeys& add_custom(const std::string& path, CustomRead read);
   ConfigKeys& add_section(const std::string& path, SectionRead read);
+  // A list of mappings (a map of names to mappings), each entry read strictly
+  // with its own table: unknown keys, types and rules are errors naming the
+  // file, the line and the entry's key path ("transfer.predictors[1].top_k");
+  // a default that breaks a rule names the entry's line. Null or absent is an
+  // empty list unless `rule` says otherwise.
+  ConfigKeys& add_list(const std::string& path, EntryKeys declare, EntriesRule rule = {});
+  ConfigKeys& add_map(const std::string& path, EntryKeys declare, EntriesRule rule = {});
+  // `section_path` is the dotted path of a section ("" = the table's root).
+  ConfigKeys& add_check(const std::string& section_path, Check check);
 
   // Strict read of a whole document (`file` names it in errors).
   void read(const YAML::Node& root, const std::string& file);
@@ -86,6 +127,10 @@ class ConfigKeys {
   ConfigKeys& add_fixed(const std::string& path, std::span<double> value, Rules rules);
   ConfigKeys& add_entry(const std::string& path, Entry entry);
   void read_section(YamlMap& map, const Section& section) const;
+  Section* section_at(const std::string& path, std::size_t end);
+  ConfigKeys& add_entries(const std::string& path, bool is_map, EntryKeys declare, EntriesRule rule);
+  // validate() with `where` and a key-path prefix (an entry's "gate[2].").
+  void check_values(const std::string& where, const std::string& prefix) const;
   std::unique_ptr<Section> root_;
   std::vector<const Entry*> entries_;  // declaration order, for validate()
 };

@@ -13,13 +13,14 @@ namespace {
 
 std::string what_is(fs::file_type t) {
   switch (t) {
+    case fs::file_type::regular: return "a regular file";
     case fs::file_type::directory: return "a folder";
     case fs::file_type::symlink: return "a symbolic link";
     case fs::file_type::fifo: return "a FIFO";
     case fs::file_type::character: return "a character device";
     case fs::file_type::block: return "a block device";
     case fs::file_type::socket: return "a socket";
-    default: return "not a regular file";
+    default: return "of an unknown file type";
   }
 }
 
