@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "predictor/config_reader.hpp"
+#include "predictor/config_keys.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 
@@ -15,70 +15,60 @@ namespace trajfuse::sim {
 
 namespace {
 
-void read_seeds(YamlMap& m, const std::string& key, std::vector<std::int64_t>& out) {
-  if (!m.has(key)) return;
-  std::vector<int> v;
-  m.read(key, v);
-  out.assign(v.begin(), v.end());
+// The run config's keys. The rules with a line are the ones validate()
+// checks again for a config built in code, worded the same.
+void declare_study(ConfigKeys& k, StudyConfig& c, std::string& format, std::vector<int> (&seeds)[3], int (&ints)[3]) {
+  k.add("format", format)
+      .add_check("", [&format](YamlMap& root) {
+        if (!format.empty() && format != kStudyConfigFormat) {
+          root.fail("format", "is '" + format + "', expected '" + kStudyConfigFormat + "'");
+        }
+      })
+      .add("families", c.families)
+      .add("scenarios_dir", c.scenarios_dir)
+      .add("seeds.train", seeds[0])
+      .add("seeds.heldout", seeds[1])
+      .add("seeds.eval", seeds[2])
+      .add("duration", c.duration, {positive()})
+      .add("jobs", c.jobs, {at_least(1)})
+      .add("job_timeout", c.job_timeout, {positive()})
+      .add("step_timeout", c.step_timeout, {positive()})
+      .add("baseline.config", c.baseline_config)
+      .add("baseline.epochs", c.baseline_epochs, {rule([](double x) { return x >= 0; }, "must be >= 0 (0 = the baseline config's)")})
+      .add("fusion.config", c.fusion_config)
+      .add("fusion.epochs", c.fusion_epochs, {rule([](double x) { return x >= 0; }, "must be >= 0 (0 = the fusion config's)")})
+      .add("evaluation.config", c.eval_config)
+      .add("closed_loop.enabled", c.closed_loop.enabled)
+      .add("closed_loop.scenarios", c.closed_loop.scenarios)
+      .add("closed_loop.seeds.from", ints[0])
+      .add("closed_loop.seeds.to", ints[1])
+      .add("closed_loop.predictors", c.closed_loop.predictors)
+      .add("closed_loop.config", c.closed_loop.config);
+  declare_study_transfer(k, c.transfer);
+  k.add("quick.duration", c.quick.duration, {positive()})
+      .add("quick.baseline_epochs", c.quick.baseline_epochs, {at_least(1)})
+      .add("quick.fusion_epochs", c.quick.fusion_epochs, {at_least(1)})
+      .add("quick.closed_loop_seeds", ints[2], {at_least(1)});
 }
 
 StudyConfig from_node(const YAML::Node& node, const std::string& name, const std::string& key_path) {
   StudyConfig c;
-  YamlMap root(node, name, key_path);
   std::string format;
-  root.read("format", format);
-  if (!format.empty() && format != kStudyConfigFormat) {
-    root.fail("format", "is '" + format + "', expected '" + kStudyConfigFormat + "'");
-  }
-  root.read("families", c.families);
-  root.read("scenarios_dir", c.scenarios_dir);
-  YamlMap seeds = root.child("seeds");
-  read_seeds(seeds, "train", c.seeds.train);
-  read_seeds(seeds, "heldout", c.seeds.heldout);
-  read_seeds(seeds, "eval", c.seeds.eval);
-  seeds.finish();
-  root.read("duration", c.duration);
-  root.read("jobs", c.jobs);
-  root.read("job_timeout", c.job_timeout);
-  root.read("step_timeout", c.step_timeout);
-
-  YamlMap baseline = root.child("baseline");
-  baseline.read("config", c.baseline_config);
-  baseline.read("epochs", c.baseline_epochs);
-  baseline.finish();
-  YamlMap fusion = root.child("fusion");
-  fusion.read("config", c.fusion_config);
-  fusion.read("epochs", c.fusion_epochs);
-  fusion.finish();
-  YamlMap eval = root.child("evaluation");
-  eval.read("config", c.eval_config);
-  eval.finish();
-
-  YamlMap cl = root.child("closed_loop");
-  cl.read("enabled", c.closed_loop.enabled);
-  cl.read("scenarios", c.closed_loop.scenarios);
-  YamlMap cl_seeds = cl.child("seeds");
-  int from = static_cast<int>(c.closed_loop.seed_from), to = static_cast<int>(c.closed_loop.seed_to);
-  cl_seeds.read("from", from);
-  cl_seeds.read("to", to);
-  cl_seeds.finish();
-  c.closed_loop.seed_from = from;
-  c.closed_loop.seed_to = to;
-  cl.read("predictors", c.closed_loop.predictors);
-  cl.read("config", c.closed_loop.config);
-  cl.finish();
-
-  c.transfer = read_study_transfer(root);
-
-  YamlMap quick = root.child("quick");
-  quick.read("duration", c.quick.duration);
-  quick.read("baseline_epochs", c.quick.baseline_epochs);
-  quick.read("fusion_epochs", c.quick.fusion_epochs);
-  int qs = static_cast<int>(c.quick.closed_loop_seeds);
-  quick.read("closed_loop_seeds", qs);
-  c.quick.closed_loop_seeds = qs;
-  quick.finish();
+  // Seeds are read as int lists and widened; an absent list keeps its default.
+  std::vector<int> seeds[3];
+  std::vector<std::int64_t>* const splits[3] = {&c.seeds.train, &c.seeds.heldout, &c.seeds.eval};
+  for (int i = 0; i < 3; ++i) seeds[i].assign(splits[i]->begin(), splits[i]->end());
+  int ints[3] = {static_cast<int>(c.closed_loop.seed_from), static_cast<int>(c.closed_loop.seed_to),
+                 static_cast<int>(c.quick.closed_loop_seeds)};
+  ConfigKeys keys;
+  declare_study(keys, c, format, seeds, ints);
+  YamlMap root(node, name, key_path);
+  keys.read_into(root);
   root.finish();
+  for (int i = 0; i < 3; ++i) splits[i]->assign(seeds[i].begin(), seeds[i].end());
+  c.closed_loop.seed_from = ints[0];
+  c.closed_loop.seed_to = ints[1];
+  c.quick.closed_loop_seeds = ints[2];
   c.validate(name);
   return c;
 }

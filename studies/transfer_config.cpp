@@ -3,54 +3,55 @@
 #include <algorithm>
 #include <set>
 
-#include "predictor/config_reader.hpp"
+#include "predictor/config_keys.hpp"
 #include "predictor/errors.hpp"
 
 namespace trajfuse::sim {
 
-StudyTransfer read_study_transfer(YamlMap& root) {
-  StudyTransfer t;
-  if (!root.has("transfer")) return t;
-  YamlMap m = root.child("transfer");
+namespace {
+
+// One entry of `transfer.predictors`; the rules between its keys are checked
+// where the entry stands, so the message points at its line.
+void declare_transfer_predictor(ConfigKeys& keys, TransferPredictor& p) {
+  keys.add("name", p.name)
+      .add_choice("predictor", p.predictor, {"context_net", "file", "external"})
+      .add("config", p.config)
+      .add("path", p.path)
+      .add("eval_path", p.eval_path)
+      .add("command", p.command)
+      .add("top_k", p.top_k, {at_least(1)})
+      .add_check("", [&p](YamlMap& e) {
+        if (p.name.empty()) e.fail("name", "is required");
+        if (!p.config.empty() && p.predictor != "context_net") e.fail("config", "applies to context_net only");
+        if (p.predictor == "file" && p.path.empty()) e.fail("path", "is required for a file predictor");
+        if (p.predictor == "file" && p.eval_path.empty()) e.fail("eval_path", "is required for a file predictor");
+        if (p.predictor != "file" && !p.path.empty()) e.fail("path", "applies to a file predictor only");
+        if (p.predictor != "file" && !p.eval_path.empty()) e.fail("eval_path", "applies to a file predictor only");
+        if (p.predictor == "external" && p.command.empty()) e.fail("command", "is required for an external predictor");
+        if (p.predictor != "external" && !p.command.empty()) e.fail("command", "applies to an external predictor only");
+      });
+}
+
+void read_transfer_section(YamlMap& root, const std::string& key, StudyTransfer& t) {
+  if (!root.has(key)) return;
+  YamlMap m = root.child(key);
   t.enabled = true;  // a section written out is meant to run; `enabled: false` keeps it for later
-  m.read("enabled", t.enabled);
-  if (m.has("seeds")) {
-    std::vector<int> seeds;
-    m.read("seeds", seeds);
-    t.seeds.assign(seeds.begin(), seeds.end());
-  }
-  const YAML::Node list = m.raw("predictors");
-  if (list.IsDefined() && !list.IsNull()) {
-    if (!list.IsSequence()) m.fail("predictors", "must be a list of {name, predictor, ...} entries");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      YamlMap e(list[i], m.file(), m.key_path("predictors") + "[" + std::to_string(i) + "]");
-      TransferPredictor p;
-      e.read("name", p.name);
-      e.read("predictor", p.predictor);
-      e.read("config", p.config);
-      e.read("path", p.path);
-      e.read("eval_path", p.eval_path);
-      e.read("command", p.command);
-      e.read("top_k", p.top_k);
-      // Each entry's own keys are checked where they are, so the message points at its line.
-      if (p.name.empty()) e.fail("name", "is required");
-      if (p.predictor != "context_net" && p.predictor != "file" && p.predictor != "external") {
-        e.fail("predictor", "is '" + p.predictor + "', expected context_net, file or external");
-      }
-      if (!p.config.empty() && p.predictor != "context_net") e.fail("config", "applies to context_net only");
-      if (p.predictor == "file" && p.path.empty()) e.fail("path", "is required for a file predictor");
-      if (p.predictor == "file" && p.eval_path.empty()) e.fail("eval_path", "is required for a file predictor");
-      if (p.predictor != "file" && !p.path.empty()) e.fail("path", "applies to a file predictor only");
-      if (p.predictor != "file" && !p.eval_path.empty()) e.fail("eval_path", "applies to a file predictor only");
-      if (p.predictor == "external" && p.command.empty()) e.fail("command", "is required for an external predictor");
-      if (p.predictor != "external" && !p.command.empty()) e.fail("command", "applies to an external predictor only");
-      if (p.top_k < 1) e.fail("top_k", "must be at least 1");
-      e.finish();
-      t.predictors.push_back(p);
-    }
-  }
+  std::vector<int> seeds;
+  ConfigKeys keys;
+  keys.add("enabled", t.enabled)
+      .add("seeds", seeds)
+      .add_list("predictors",
+                [&t](ConfigKeys& e, const ConfigKeys::EntryInfo&) { declare_transfer_predictor(e, t.predictors.emplace_back()); },
+                {"must be a list of {name, predictor, ...} entries", 0, ""});
+  keys.read_into(m);
   m.finish();
-  return t;
+  if (m.has("seeds")) t.seeds.assign(seeds.begin(), seeds.end());
+}
+
+}  // namespace
+
+void declare_study_transfer(ConfigKeys& keys, StudyTransfer& t) {
+  keys.add_custom("transfer", [&t](YamlMap& root, const std::string& key) { read_transfer_section(root, key, t); });
 }
 
 void validate_study_transfer(const StudyTransfer& t, const std::string& where) {

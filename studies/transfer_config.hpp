@@ -9,7 +9,7 @@
 #include <vector>
 
 namespace trajfuse {
-class YamlMap;
+class ConfigKeys;
 }
 
 namespace trajfuse::sim {
@@ -45,9 +45,10 @@ struct StudyTransfer {
   std::vector<TransferPredictor> predictors;
 };
 
-// Reads `transfer:` from a run config's root mapping (absent: disabled).
-// Unknown keys and bad values throw InputError naming file, line and key.
-StudyTransfer read_study_transfer(YamlMap& root);
+// Declares `transfer:` to a run config's table (absent: disabled); its
+// `predictors` entries are read strictly, each with its own table. Unknown
+// keys and bad values throw InputError naming file, line and key path.
+void declare_study_transfer(ConfigKeys& keys, StudyTransfer& t);
 // Throws InputError naming `where` and the key.
 void validate_study_transfer(const StudyTransfer& t, const std::string& where);
 nlohmann::ordered_json study_transfer_json(const StudyTransfer& t);

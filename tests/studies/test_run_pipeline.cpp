@@ -176,5 +176,21 @@ TEST(RunCli, MissingConfigIsExitTwo) {
   EXPECT_NE(r.err.find("nope.yaml"), std::string::npos) << r.err;
 }
 
+TEST(StudyConfig, HostileValuesNameFileLineAndKey) {
+  auto error = [](const std::string& yaml) {
+    try {
+      study_config_from_yaml(yaml, "r.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("families: [highway]\nclosed_loop:\n  seeds:\n    form: 1\n"), "r.yaml:4: unknown key 'closed_loop.seeds.form'");
+  EXPECT_EQ(error("families: [highway]\nquick:\n  duration: -1\n"), "r.yaml:3: key 'quick.duration' must be positive");
+  EXPECT_EQ(error("families: [highway]\n\njobs: 0\n"), "r.yaml:3: key 'jobs' must be at least 1");
+  EXPECT_EQ(error("format: trajfuse.run/0\n"), "r.yaml:1: key 'format' is 'trajfuse.run/0', expected '" +
+                                                   std::string(kStudyConfigFormat) + "'");
+}
+
 }  // namespace
 }  // namespace trajfuse::sim

@@ -204,5 +204,17 @@ TEST(TransferRun, TinyRunReportsEveryRowAndAFilePredictorOfTheSamePredictionsGiv
   EXPECT_NE(read_file(out + "/manifest.json").find("transfer/"), std::string::npos);
 }
 
+TEST(TransferConfig, HostileEntriesNameFileLineAndTheEntrysKeyPath) {
+  // Block style, so each key has its own line (counted in the literals).
+  EXPECT_EQ(transfer_error("transfer:\n  predictors:\n    - name: a\n      predictor: context_net\n      top_k: 0\n"),
+            "r.yaml:5: key 'transfer.predictors[0].top_k' must be at least 1");
+  EXPECT_EQ(transfer_error("transfer:\n  predictors:\n    - predictor: context_net\n"),
+            "r.yaml:3: key 'transfer.predictors[0].name' is required");
+  EXPECT_EQ(transfer_error("transfer:\n  predictors: {a: 1}\n"),
+            "r.yaml:2: key 'transfer.predictors' must be a list of {name, predictor, ...} entries");
+  EXPECT_EQ(transfer_error("transfer:\n  predictors:\n    - name: a\n    - 3\n"),
+            "r.yaml:4: 'transfer.predictors[1]' must be a mapping of keys to values");
+}
+
 }  // namespace
 }  // namespace trajfuse::sim
