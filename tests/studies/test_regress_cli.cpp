@@ -6,7 +6,9 @@
 
 #include <filesystem>
 
+#include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
+#include "studies/regression_suite.hpp"
 #include "tests/studies/run_test_support.hpp"
 
 namespace trajfuse::sim {
@@ -87,6 +89,33 @@ TEST(RegressCli, RefusesToEmptyAFolderThatIsNotItsOwn) {
                          dir.file("o"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(fs::exists(dir.file("o/precious.txt")));
+}
+
+// The suite's reader on hostile gates: each error names the file, the line
+// (counted from suite_yaml(): format, name, study: lines 1-3, the study
+// lines 4-12, gate: 13, the rules 14-15) and the rule's key path.
+TEST(RegressSuite, HostileGateRulesNameFileLineAndKey) {
+  TempDir dir;
+  const std::string suite = dir.file("suite.yaml");
+  auto error = [&](const std::string& yaml) {
+    write_file(suite, yaml);
+    try {
+      load_regression_suite(suite);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string head = "format: trajfuse.regression-suite/1\nname: tiny\nstudy:\n" + tiny_study_yaml("highway", 2);
+  EXPECT_EQ(error(suite_yaml()), "");
+  EXPECT_EQ(error(head + "gate:\n  - {metric: \"ade.*\"}\n  - {metric: \"fde.*\", better: lowr}\n"),
+            suite + ":15: key 'gate[1].better' is 'lowr', expected lower or higher");
+  EXPECT_EQ(error(head + "gate:\n  - {metric: \"ade.*\"}\n  - {metric: \"fde.*\", relativ: 0.1}\n"),
+            suite + ":15: unknown key 'gate[1].relativ'");
+  EXPECT_EQ(error(head + "gate:\n  - {metric: \"ade.*\"}\n  - {better: lower}\n"),
+            suite + ":15: key 'gate[1].metric' must name a metric or a pattern with '*'");
+  EXPECT_EQ(error(head + "gate: []\n"), suite + ":13: key 'gate' must be a list of rules");
+  EXPECT_EQ(error(head + "  duraton: 3\ngate:\n  - {metric: x}\n"), suite + ":13: unknown key 'study.duraton'");
 }
 
 }  // namespace
