@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <set>
 
-#include "predictor/config_reader.hpp"
+#include "predictor/config_keys.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/online_chain.hpp"
@@ -29,11 +29,13 @@ std::string absolute_from(const std::string& base, const std::string& p) {
 
 StressTraining read_training(YamlMap m) {
   StressTraining t;
-  t.seeds = read_seed_list(m, "seeds");
-  t.heldout_seeds = read_seed_list(m, "heldout_seeds");
-  m.read("duration", t.duration);
-  m.read("baseline_epochs", t.baseline_epochs);
-  m.read("fusion_epochs", t.fusion_epochs);
+  ConfigKeys k;
+  k.add_custom("seeds", seed_list_of(t.seeds))
+      .add_custom("heldout_seeds", seed_list_of(t.heldout_seeds))
+      .add("duration", t.duration)
+      .add("baseline_epochs", t.baseline_epochs)
+      .add("fusion_epochs", t.fusion_epochs);
+  k.read_into(m);
   m.finish();
   if (t.baseline_epochs < 0) m.fail("baseline_epochs", "must be 0 (the config's) or more");
   if (t.fusion_epochs < 0) m.fail("fusion_epochs", "must be 0 (the config's) or more");
@@ -71,39 +73,21 @@ void check_variants(const YamlMap& m, const std::string& key, const std::vector<
   }
 }
 
-StressFamily read_family(const std::string& name, YamlMap m, const std::string& base, const YAML::Node& key_node) {
-  StressFamily f;
-  f.name = name;
-  if (!is_sweep_name(name)) {
-    throw InputError(m.file() + line_of(key_node) + ": family name '" + name + "' may hold letters, digits, '_', '-', '.'");
-  }
-  std::string scenario;
-  m.read("scenario", scenario);
-  if (scenario.empty()) m.fail("scenario", "is required (a scenario YAML file)");
-  f.scenario_file = absolute_from(base, scenario);
-  if (!fs::is_regular_file(f.scenario_file)) m.fail("scenario", "file not found: " + f.scenario_file);
-  m.read("description", f.description);
-  m.read("parameter", f.parameter);
-  if (f.parameter.empty()) m.fail("parameter", "is required (the difficulty's scenario key path)");
-  m.read("label", f.label);
-  if (f.label.empty()) f.label = f.parameter;
-  std::vector<double> range;
-  m.read("range", range);
-  if (range.size() != 2 || !(range[0] < range[1])) m.fail("range", "is required: [lo, hi] with lo < hi");
-  f.range_lo = range[0];
-  f.range_hi = range[1];
-  const YAML::Node levels = m.raw("levels");
-  if (!levels.IsSequence() || levels.size() < 2) m.fail("levels", "must list at least 2 difficulty values, easy to hard");
+// The difficulty levels: numbers within the family's range (read before
+// them), each refused at its own line.
+void read_levels(YamlMap& m, const std::string& key, StressFamily& f) {
+  const YAML::Node levels = m.raw(key);
+  if (!levels.IsSequence() || levels.size() < 2) m.fail(key, "must list at least 2 difficulty values, easy to hard");
   for (const auto& l : levels) {
     double v = 0.0;
     try {
       v = l.as<double>();
     } catch (const YAML::Exception&) {
-      throw InputError(m.file() + line_of(l) + ": " + m.key_path("levels") + ": '" + l.as<std::string>("?") +
+      throw InputError(m.file() + line_of(l) + ": " + m.key_path(key) + ": '" + l.as<std::string>("?") +
                        "' is not a number");
     }
     if (!(v >= f.range_lo && v <= f.range_hi)) {
-      throw InputError(m.file() + line_of(l) + ": " + m.key_path("levels") + ": " + l.as<std::string>() +
+      throw InputError(m.file() + line_of(l) + ": " + m.key_path(key) + ": " + l.as<std::string>() +
                        " is outside the family's range [" + format_double(f.range_lo) + ", " +
                        format_double(f.range_hi) + "]");
     }
@@ -113,26 +97,139 @@ StressFamily read_family(const std::string& name, YamlMap m, const std::string& 
   const bool up = f.level_values[1] > f.level_values[0];
   for (std::size_t i = 1; i < f.level_values.size(); ++i) {
     if (up ? !(f.level_values[i] > f.level_values[i - 1]) : !(f.level_values[i] < f.level_values[i - 1])) {
-      m.fail("levels", "must be strictly increasing or strictly decreasing (easy to hard)");
+      m.fail(key, "must be strictly increasing or strictly decreasing (easy to hard)");
     }
   }
-  m.read("quick_levels", f.quick_levels);
-  for (const auto& q : f.quick_levels) {
-    if (std::find(f.levels.begin(), f.levels.end(), q) == f.levels.end()) {
-      m.fail("quick_levels", "level '" + q + "' is not one of the family's levels");
-    }
-  }
-  m.finish();
-  // Each level through the scenario's strict reader: a wrong key path or a
-  // value the scenario refuses is exit 2 now, not in every run.
+}
+
+// One entry of `families`: its keys and the rules between them, checked
+// where the entry stands. `range` is read into `range` first.
+void declare_family(ConfigKeys& k, StressFamily& f, std::vector<double>& range, const std::string& base) {
+  k.add("scenario", f.scenario_file)
+      .add_check("", [&f, &base](YamlMap& m) {
+        if (f.scenario_file.empty()) m.fail("scenario", "is required (a scenario YAML file)");
+        f.scenario_file = absolute_from(base, f.scenario_file);
+        if (!fs::is_regular_file(f.scenario_file)) m.fail("scenario", "file not found: " + f.scenario_file);
+      })
+      .add("description", f.description)
+      .add("parameter", f.parameter)
+      .add_check("", [&f](YamlMap& m) {
+        if (f.parameter.empty()) m.fail("parameter", "is required (the difficulty's scenario key path)");
+      })
+      .add("label", f.label)
+      .add("range", range)
+      .add_check("", [&f, &range](YamlMap& m) {
+        if (f.label.empty()) f.label = f.parameter;
+        if (range.size() != 2 || !(range[0] < range[1])) m.fail("range", "is required: [lo, hi] with lo < hi");
+        f.range_lo = range[0];
+        f.range_hi = range[1];
+      })
+      .add_custom("levels", [&f](YamlMap& m, const std::string& key) { read_levels(m, key, f); })
+      .add("quick_levels", f.quick_levels)
+      .add_check("", [&f](YamlMap& m) {
+        for (const auto& q : f.quick_levels) {
+          if (std::find(f.levels.begin(), f.levels.end(), q) == f.levels.end()) {
+            m.fail("quick_levels", "level '" + q + "' is not one of the family's levels");
+          }
+        }
+      });
+}
+
+// Each level through the scenario's strict reader: a wrong key path or a
+// value the scenario refuses is exit 2 now, not in every run.
+void check_levels(const StressFamily& f, const std::string& file) {
   for (const auto& l : f.levels) {
     try {
       load_scenario_with_overrides(f.scenario_file, {ScenarioOverride{f.parameter, l}});
     } catch (const InputError& e) {
-      throw InputError(m.file() + ": " + m.key_path("parameter") + " = " + f.parameter + " at level " + l + ": " + e.what());
+      throw InputError(file + ": families." + f.name + ".parameter = " + f.parameter + " at level " + l + ": " + e.what());
     }
   }
-  return f;
+}
+
+void read_quick(YamlMap q, StressConfig& c) {
+  StressQuick quick;
+  ConfigKeys k;
+  k.add_custom("seeds", seed_list_of(quick.seeds))
+      .add("variants", quick.variants)
+      .add_check("", [&quick](YamlMap& m) {
+        if (!quick.variants.empty()) check_variants(m, "variants", quick.variants);
+      })
+      .add("families", quick.families)
+      .add_check("", [&quick, &c](YamlMap& m) {
+        for (const auto& f : quick.families) {
+          const bool known = std::any_of(c.families.begin(), c.families.end(), [&](const auto& x) { return x.name == f; });
+          if (!known) m.fail("families", "family '" + f + "' does not exist (not under families)");
+        }
+      })
+      .add_custom("training", [&quick](YamlMap& m, const std::string& key) {
+        if (m.has(key)) quick.training = read_training(m.child(key));
+      });
+  k.read_into(q);
+  q.finish();
+  const StressTraining* t = quick.training ? &*quick.training : (c.training ? &*c.training : nullptr);
+  if (t) check_disjoint(q, "seeds", quick.seeds, *t);
+  c.quick = std::move(quick);
+}
+
+void check_checkpoints(YamlMap& ck, StressConfig& c, const std::string& base) {
+  if (!c.baseline_checkpoint.empty()) c.baseline_checkpoint = absolute_from(base, c.baseline_checkpoint);
+  if (!c.fusion_checkpoint.empty()) c.fusion_checkpoint = absolute_from(base, c.fusion_checkpoint);
+  if (!c.baseline_checkpoint.empty() && !fs::is_regular_file(c.baseline_checkpoint)) {
+    ck.fail("baseline", "checkpoint not found: " + c.baseline_checkpoint);
+  }
+  if (!c.fusion_checkpoint.empty() && !fs::is_regular_file(c.fusion_checkpoint)) {
+    ck.fail("fusion", "checkpoint not found: " + c.fusion_checkpoint);
+  }
+  if (c.baseline_checkpoint.empty() != c.fusion_checkpoint.empty()) {
+    ck.fail(c.baseline_checkpoint.empty() ? "baseline" : "fusion", "name both checkpoints or neither (then training)");
+  }
+}
+
+void declare_stress(ConfigKeys& k, StressConfig& c, std::string& format, int& seed, std::vector<std::vector<double>>& ranges,
+                    const std::string& base) {
+  k.add("format", format)
+      .add_check("", [&format](YamlMap& root) {
+        if (format != kStressConfigFormat) root.fail("format", std::string("must be ") + kStressConfigFormat);
+      })
+      .add("name", c.name)
+      .add_check("", [&c](YamlMap& root) {
+        if (!is_sweep_name(c.name)) root.fail("name", "is required: letters, digits, '_', '-', '.'");
+      })
+      .add_custom("seeds", seed_list_of(c.seeds))
+      .add("variants", c.variants)
+      .add_check("", [&c](YamlMap& root) { check_variants(root, "variants", c.variants); })
+      .add("duration", c.duration, {rule([](double x) { return x > 0.0; }, "must be positive (s recorded per run)")})
+      .add("oracle_iterations", c.oracle_iterations, {rule([](double x) { return x >= 0; }, "must be 0 or more")})
+      .add("checkpoints.baseline", c.baseline_checkpoint)
+      .add("checkpoints.fusion", c.fusion_checkpoint)
+      .add_check("checkpoints", [&c, &base](YamlMap& ck) { check_checkpoints(ck, c, base); })
+      .add_custom("training", [&c](YamlMap& root, const std::string& key) {
+        if (root.has(key)) c.training = read_training(root.child(key));
+      })
+      .add_check("", [&c](YamlMap& root) {
+        if (c.training) check_disjoint(root, "seeds", c.seeds, *c.training);
+      })
+      .add_map(
+          "families",
+          [&c, &ranges, &base](ConfigKeys& e, const ConfigKeys::EntryInfo& info) {
+            if (!is_sweep_name(info.name)) {
+              throw InputError(info.where + ": family name '" + info.name + "' may hold letters, digits, '_', '-', '.'");
+            }
+            StressFamily& f = c.families.emplace_back();
+            f.name = info.name;
+            declare_family(e, f, ranges.emplace_back(), base);
+          },
+          {"must map family names to their definitions", 1, "is required (name: {scenario, parameter, range, levels})"})
+      .add_custom("quick", [&c](YamlMap& root, const std::string& key) {
+        if (root.has(key)) read_quick(root.child(key), c);
+      })
+      .add("bootstrap.resamples", c.bootstrap_resamples, {at_least(1)})
+      .add("bootstrap.seed", seed)
+      .add("bootstrap.confidence", c.confidence,
+           {rule([](double x) { return x > 0.0 && x < 1.0; }, "must be in (0, 1)")});
+  declare_job_policy(k, "job", c.job);
+  declare_slurm(k, "slurm", c.slurm);
 }
 
 }  // namespace
@@ -144,74 +241,16 @@ StressConfig stress_config_from_yaml(const std::string& text, const std::string&
   c.file = name;
   c.text = text;
   std::string format = kStressConfigFormat;
-  root.read("format", format);
-  if (format != kStressConfigFormat) root.fail("format", std::string("must be ") + kStressConfigFormat);
-  root.read("name", c.name);
-  if (!is_sweep_name(c.name)) root.fail("name", "is required: letters, digits, '_', '-', '.'");
-  c.seeds = read_seed_list(root, "seeds");
-  root.read("variants", c.variants);
-  check_variants(root, "variants", c.variants);
-  root.read("duration", c.duration);
-  if (!(c.duration > 0.0)) root.fail("duration", "must be positive (s recorded per run)");
-  root.read("oracle_iterations", c.oracle_iterations);
-  if (c.oracle_iterations < 0) root.fail("oracle_iterations", "must be 0 or more");
-  {
-    YamlMap ck = root.child("checkpoints");
-    ck.read("baseline", c.baseline_checkpoint);
-    ck.read("fusion", c.fusion_checkpoint);
-    ck.finish();
-    if (!c.baseline_checkpoint.empty()) c.baseline_checkpoint = absolute_from(base, c.baseline_checkpoint);
-    if (!c.fusion_checkpoint.empty()) c.fusion_checkpoint = absolute_from(base, c.fusion_checkpoint);
-    if (!c.baseline_checkpoint.empty() && !fs::is_regular_file(c.baseline_checkpoint)) {
-      ck.fail("baseline", "checkpoint not found: " + c.baseline_checkpoint);
-    }
-    if (!c.fusion_checkpoint.empty() && !fs::is_regular_file(c.fusion_checkpoint)) {
-      ck.fail("fusion", "checkpoint not found: " + c.fusion_checkpoint);
-    }
-    if (c.baseline_checkpoint.empty() != c.fusion_checkpoint.empty()) {
-      ck.fail(c.baseline_checkpoint.empty() ? "baseline" : "fusion", "name both checkpoints or neither (then training)");
-    }
-  }
-  if (root.has("training")) c.training = read_training(root.child("training"));
-  if (c.training) check_disjoint(root, "seeds", c.seeds, *c.training);
-  if (!root.has("families")) root.fail("families", "is required (name: {scenario, parameter, range, levels})");
-  const YAML::Node fams = root.raw("families");
-  if (!fams.IsMap() || fams.size() == 0) root.fail("families", "must map family names to their definitions");
-  for (const auto& kv : fams) {
-    const std::string fname = kv.first.as<std::string>();
-    c.families.push_back(read_family(fname, YamlMap(kv.second, name, "families." + fname), base, kv.first));
-  }
-  if (root.has("quick")) {
-    YamlMap q = root.child("quick");
-    StressQuick quick;
-    quick.seeds = read_seed_list(q, "seeds");
-    q.read("variants", quick.variants);
-    if (!quick.variants.empty()) check_variants(q, "variants", quick.variants);
-    q.read("families", quick.families);
-    for (const auto& f : quick.families) {
-      const bool known = std::any_of(c.families.begin(), c.families.end(), [&](const auto& x) { return x.name == f; });
-      if (!known) q.fail("families", "family '" + f + "' does not exist (not under families)");
-    }
-    if (q.has("training")) quick.training = read_training(q.child("training"));
-    q.finish();
-    const StressTraining* t = quick.training ? &*quick.training : (c.training ? &*c.training : nullptr);
-    if (t) check_disjoint(q, "seeds", quick.seeds, *t);
-    c.quick = std::move(quick);
-  }
-  {
-    YamlMap b = root.child("bootstrap");
-    b.read("resamples", c.bootstrap_resamples);
-    int seed = static_cast<int>(c.bootstrap_seed);
-    b.read("seed", seed);
-    c.bootstrap_seed = static_cast<std::uint64_t>(seed);
-    b.read("confidence", c.confidence);
-    b.finish();
-    if (c.bootstrap_resamples < 1) b.fail("resamples", "must be at least 1");
-    if (!(c.confidence > 0.0 && c.confidence < 1.0)) b.fail("confidence", "must be in (0, 1)");
-  }
-  read_job_policy(root.child("job"), c.job);
-  read_slurm(root.child("slurm"), c.slurm);
+  int seed = static_cast<int>(c.bootstrap_seed);
+  // The families' ranges as read (an entry's table lives only while its
+  // entry is read, so a later entry moving the list harms none).
+  std::vector<std::vector<double>> ranges;
+  ConfigKeys keys;
+  declare_stress(keys, c, format, seed, ranges, base);
+  keys.read_into(root);
   root.finish();
+  c.bootstrap_seed = static_cast<std::uint64_t>(seed);
+  for (const auto& f : c.families) check_levels(f, name);
   if (stress_needs_checkpoints(c) && c.baseline_checkpoint.empty() && !c.training) {
     throw InputError(name + ": checkpoints.baseline: variants baseline/fused need checkpoints: name them under "
                      "checkpoints or give a training section");

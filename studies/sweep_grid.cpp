@@ -170,27 +170,119 @@ std::vector<std::int64_t> read_seed_list(YamlMap& root, const std::string& key) 
   return seeds;
 }
 
-void read_job_policy(YamlMap j, SweepJobPolicy& policy) {
-  j.read("timeout", policy.timeout);
-  j.read("retries", policy.retries);
-  j.finish();
-  if (policy.timeout <= 0) j.fail("timeout", "must be positive (seconds)");
-  if (policy.retries < 0) j.fail("retries", "must be 0 or more");
+ConfigKeys::CustomRead seed_list_of(std::vector<std::int64_t>& seeds) {
+  return [&seeds](YamlMap& m, const std::string& key) { seeds = read_seed_list(m, key); };
 }
 
-void read_slurm(YamlMap s, SweepSlurm& slurm) {
-  s.read("shards", slurm.shards);
-  s.read("cpus_per_task", slurm.cpus_per_task);
-  s.read("mem", slurm.mem);
-  s.read("time", slurm.time);
-  s.read("partition", slurm.partition);
-  s.read("account", slurm.account);
-  s.read("merge_mem", slurm.merge_mem);
-  s.read("merge_time", slurm.merge_time);
-  s.finish();
-  if (slurm.shards < 1) s.fail("shards", "must be at least 1");
-  if (slurm.cpus_per_task < 1) s.fail("cpus_per_task", "must be at least 1");
+void declare_job_policy(ConfigKeys& keys, const std::string& section, SweepJobPolicy& policy) {
+  keys.add(section + ".timeout", policy.timeout)
+      .add(section + ".retries", policy.retries)
+      .add_check(section, [&policy](YamlMap& j) {
+        if (policy.timeout <= 0) j.fail("timeout", "must be positive (seconds)");
+        if (policy.retries < 0) j.fail("retries", "must be 0 or more");
+      });
 }
+
+void declare_slurm(ConfigKeys& keys, const std::string& section, SweepSlurm& slurm) {
+  const std::string p = section + ".";
+  keys.add(p + "shards", slurm.shards)
+      .add(p + "cpus_per_task", slurm.cpus_per_task)
+      .add(p + "mem", slurm.mem)
+      .add(p + "time", slurm.time)
+      .add(p + "partition", slurm.partition)
+      .add(p + "account", slurm.account)
+      .add(p + "merge_mem", slurm.merge_mem)
+      .add(p + "merge_time", slurm.merge_time)
+      .add_check(section, [&slurm](YamlMap& s) {
+        if (slurm.shards < 1) s.fail("shards", "must be at least 1");
+        if (slurm.cpus_per_task < 1) s.fail("cpus_per_task", "must be at least 1");
+      });
+}
+
+namespace {
+
+// The grid's size before expanding it: a typo such as 1..100000000 must not
+// allocate gigabytes first. Grid values are counted with doubles so that no
+// product overflows.
+void check_grid_size(const SweepConfig& c, const std::string& name) {
+  double size = static_cast<double>(c.scenarios.size()) * static_cast<double>(c.seeds.size()) *
+                static_cast<double>(std::max<std::size_t>(1, c.variants.size()));
+  for (const auto& [k, values] : c.parameters) size *= static_cast<double>(values.size());
+  if (size > static_cast<double>(kMaxSweepJobs)) {
+    throw InputError(name + ": the grid (keys 'scenarios' x 'parameters' x 'seeds' x 'variants') has " +
+                     format_double(size) + " jobs; a sweep may have at most " + std::to_string(kMaxSweepJobs) +
+                     " (docs/sweeps.md, \"Limits\")");
+  }
+}
+
+// `scenarios` and `parameters` map names the user chooses to values, not
+// keys to settings: they are read by their own functions, the rest of the
+// document by the table.
+void read_scenarios(YamlMap& root, const std::string& key, SweepConfig& c, const std::string& base_dir) {
+  const std::string& name = root.file();
+  if (!root.has(key)) root.fail(key, "is required (name: scenario file)");
+  for_each_entry(root, key, [&](const std::string& n, const YAML::Node& v, const YAML::Node& k) {
+    if (!is_name(n)) throw InputError(name + line_of(k) + ": scenario name '" + n + "' may hold letters, digits, '_', '-', '.'");
+    if (!v.IsScalar()) throw InputError(name + line_of(k) + ": scenarios." + n + " must be a file path");
+    const std::string file = fs::weakly_canonical(resolve_path(base_dir, v.as<std::string>())).string();
+    if (!fs::is_regular_file(file)) throw InputError(name + line_of(v) + ": scenarios." + n + ": file not found: " + file);
+    c.scenarios.emplace_back(n, file);
+  });
+  if (c.scenarios.empty()) root.fail(key, "must name at least one scenario");
+}
+
+void read_parameters(YamlMap& root, const std::string& key, SweepConfig& c) {
+  const std::string& name = root.file();
+  for_each_entry(root, key, [&](const std::string& p, const YAML::Node& v, const YAML::Node& k) {
+    if (p == "scenario" || p == "seed" || p == "variant" || p.empty()) {
+      throw InputError(name + line_of(k) + ": '" + p + "' cannot be a parameter name");
+    }
+    if (!v.IsSequence() || v.size() == 0) {
+      throw InputError(name + line_of(k) + ": parameters." + p + " must be a non-empty list of values");
+    }
+    std::vector<std::string> values;
+    for (const auto& e : v) values.push_back(value_text(e));
+    std::set<std::string> unique(values.begin(), values.end());
+    if (unique.size() != values.size()) throw InputError(name + line_of(k) + ": parameters." + p + " lists a value twice");
+    c.parameters.emplace_back(p, std::move(values));
+  });
+}
+
+void declare_sweep(ConfigKeys& k, SweepConfig& c, std::string& format, const std::string& name, const std::string& base_dir) {
+  k.add("format", format)
+      .add("name", c.name)
+      .add("command", c.command)
+      .add_check("", [&](YamlMap& root) {
+        if (format != kSweepConfigFormat) root.fail("format", std::string("must be ") + kSweepConfigFormat);
+        if (!is_name(c.name)) root.fail("name", "is required: letters, digits, '_', '-', '.'");
+        if (c.command != "simulate" && c.command != "closed-loop") root.fail("command", "must be simulate or closed-loop");
+      })
+      .add_custom("scenarios", [&](YamlMap& root, const std::string& key) { read_scenarios(root, key, c, base_dir); })
+      .add_custom("parameters", [&c](YamlMap& root, const std::string& key) { read_parameters(root, key, c); })
+      .add_custom("seeds", seed_list_of(c.seeds))
+      .add("variants", c.variants)
+      .add_check("", [&c, &name](YamlMap& root) {
+        for (const auto& v : c.variants) {
+          if (!is_name(v)) root.fail("variants", "entry '" + v + "' may hold letters, digits, '_', '-', '.'");
+        }
+        if (c.command == "closed-loop" && c.variants.empty()) root.fail("variants", "is required for command closed-loop");
+        if (c.command == "simulate" && !c.variants.empty()) root.fail("variants", "applies to command closed-loop only");
+        check_grid_size(c, name);
+      })
+      .add_custom("include", [&c](YamlMap& root, const std::string& key) { c.include = read_assignments(root, key); })
+      .add_custom("exclude", [&c](YamlMap& root, const std::string& key) { c.exclude = read_assignments(root, key); })
+      .add_check("", [&c](YamlMap& root) {
+        if (c.include.size() > static_cast<std::size_t>(kMaxSweepJobs)) {
+          root.fail("include", "has more entries than a sweep may have jobs");
+        }
+      })
+      .add("args", c.args);
+  declare_job_policy(k, "job", c.job);
+  k.add_custom("summary", [&c](YamlMap& root, const std::string&) { read_summary(root, c); });
+  declare_slurm(k, "slurm", c.slurm);
+}
+
+}  // namespace
 
 SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& name, const std::string& base_dir) {
   const YAML::Node doc = load_yaml_text(text, name);
@@ -199,63 +291,9 @@ SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& n
   c.file = name;
   c.text = text;
   std::string format = kSweepConfigFormat;
-  root.read("format", format);
-  if (format != kSweepConfigFormat) root.fail("format", std::string("must be ") + kSweepConfigFormat);
-  root.read("name", c.name);
-  if (!is_name(c.name)) root.fail("name", "is required: letters, digits, '_', '-', '.'");
-  root.read("command", c.command);
-  if (c.command != "simulate" && c.command != "closed-loop") root.fail("command", "must be simulate or closed-loop");
-
-  if (!root.has("scenarios")) root.fail("scenarios", "is required (name: scenario file)");
-  for_each_entry(root, "scenarios", [&](const std::string& n, const YAML::Node& v, const YAML::Node& k) {
-    if (!is_name(n)) throw InputError(name + line_of(k) + ": scenario name '" + n + "' may hold letters, digits, '_', '-', '.'");
-    if (!v.IsScalar()) throw InputError(name + line_of(k) + ": scenarios." + n + " must be a file path");
-    const std::string file = fs::weakly_canonical(resolve_path(base_dir, v.as<std::string>())).string();
-    if (!fs::is_regular_file(file)) throw InputError(name + line_of(v) + ": scenarios." + n + ": file not found: " + file);
-    c.scenarios.emplace_back(n, file);
-  });
-  if (c.scenarios.empty()) root.fail("scenarios", "must name at least one scenario");
-
-  for_each_entry(root, "parameters", [&](const std::string& key, const YAML::Node& v, const YAML::Node& k) {
-    if (key == "scenario" || key == "seed" || key == "variant" || key.empty()) {
-      throw InputError(name + line_of(k) + ": '" + key + "' cannot be a parameter name");
-    }
-    if (!v.IsSequence() || v.size() == 0) {
-      throw InputError(name + line_of(k) + ": parameters." + key + " must be a non-empty list of values");
-    }
-    std::vector<std::string> values;
-    for (const auto& e : v) values.push_back(value_text(e));
-    std::set<std::string> unique(values.begin(), values.end());
-    if (unique.size() != values.size()) throw InputError(name + line_of(k) + ": parameters." + key + " lists a value twice");
-    c.parameters.emplace_back(key, std::move(values));
-  });
-  c.seeds = read_seed_list(root, "seeds");
-  root.read("variants", c.variants);
-  for (const auto& v : c.variants) {
-    if (!is_name(v)) root.fail("variants", "entry '" + v + "' may hold letters, digits, '_', '-', '.'");
-  }
-  if (c.command == "closed-loop" && c.variants.empty()) root.fail("variants", "is required for command closed-loop");
-  if (c.command == "simulate" && !c.variants.empty()) root.fail("variants", "applies to command closed-loop only");
-  {
-    // The grid's size before expanding it: a typo such as 1..100000000
-    // must not allocate gigabytes first. Grid values are counted with
-    // doubles so that no product overflows.
-    double size = static_cast<double>(c.scenarios.size()) * static_cast<double>(c.seeds.size()) *
-                  static_cast<double>(std::max<std::size_t>(1, c.variants.size()));
-    for (const auto& [k, values] : c.parameters) size *= static_cast<double>(values.size());
-    if (size > static_cast<double>(kMaxSweepJobs)) {
-      throw InputError(name + ": the grid (keys 'scenarios' x 'parameters' x 'seeds' x 'variants') has " +
-                       format_double(size) + " jobs; a sweep may have at most " + std::to_string(kMaxSweepJobs) +
-                       " (docs/sweeps.md, \"Limits\")");
-    }
-  }
-  c.include = read_assignments(root, "include");
-  c.exclude = read_assignments(root, "exclude");
-  if (c.include.size() > static_cast<std::size_t>(kMaxSweepJobs)) root.fail("include", "has more entries than a sweep may have jobs");
-  root.read("args", c.args);
-  read_job_policy(root.child("job"), c.job);
-  read_summary(root, c);
-  read_slurm(root.child("slurm"), c.slurm);
+  ConfigKeys keys;
+  declare_sweep(keys, c, format, name, base_dir);
+  keys.read_into(root);
   root.finish();
 
   // Include and exclude may only name axes the grid has (a typo would

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "common/shell_quote.hpp"  // rerun commands and scripts quote with it (sweep_slurm, apps)
-#include "predictor/config_reader.hpp"
+#include "predictor/config_keys.hpp"
 
 namespace trajfuse::sim {
 
@@ -89,8 +89,11 @@ SweepConfig sweep_config_from_yaml(const std::string& text, const std::string& n
 // (required, no repeats); the `job:` and `slurm:` sections.
 bool is_sweep_name(const std::string& s);
 std::vector<std::int64_t> read_seed_list(YamlMap& map, const std::string& key);
-void read_job_policy(YamlMap map, SweepJobPolicy& policy);
-void read_slurm(YamlMap map, SweepSlurm& slurm);
+// The same as table entries: `seed_list_of` reads a seed list at its key;
+// the `job:` and `slurm:` sections are declared under `section`.
+ConfigKeys::CustomRead seed_list_of(std::vector<std::int64_t>& seeds);
+void declare_job_policy(ConfigKeys& keys, const std::string& section, SweepJobPolicy& policy);
+void declare_slurm(ConfigKeys& keys, const std::string& section, SweepSlurm& slurm);
 
 // The jobs of the sweep, sorted by id. Throws InputError for two jobs with the
 // same id or an include/exclude entry naming an unknown axis or value.

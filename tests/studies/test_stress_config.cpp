@@ -96,5 +96,15 @@ TEST(StressCli, BadConfigExitsTwoBeforeAnythingRuns) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
 }
 
+TEST(StressConfigErrors, HostileFamilyEntriesNameFileLineAndKey) {
+  // kHead is lines 1-3, family() lines 4-9, its extra line 10.
+  EXPECT_EQ(error_of(kHead + family("[2, 5]", "    levelz: 1\n")), "s.yaml:10: unknown key 'families.brake.levelz'");
+  EXPECT_EQ(error_of(kHead + "families:\n  b/x: {}\n"), "s.yaml:5: family name 'b/x' may hold letters, digits, '_', '-', '.'");
+  EXPECT_EQ(error_of(kHead + "families: {}\n"), "s.yaml:4: key 'families' must map family names to their definitions");
+  EXPECT_EQ(error_of(kHead), "s.yaml:1: key 'families' is required (name: {scenario, parameter, range, levels})");
+  EXPECT_EQ(error_of(kHead + family("[2, 5]") + "bootstrap:\n  confidence: 1\n"),
+            "s.yaml:11: key 'bootstrap.confidence' must be in (0, 1)");
+}
+
 }  // namespace
 }  // namespace trajfuse::sim

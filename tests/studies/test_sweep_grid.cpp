@@ -253,5 +253,13 @@ TEST(SweepShellQuote, QuotesOnlyWhatTheShellWouldSplit) {
   EXPECT_EQ(shell_quote(""), "''");
 }
 
+TEST(SweepConfigErrors, HostileJobAndSlurmValuesNameFileLineAndKey) {
+  // parse_sweep's head is lines 1-2.
+  expect_input_error("seeds: [1]\njob:\n  timeout: 0\n", "t.yaml:5: key 'job.timeout' must be positive (seconds)");
+  expect_input_error("seeds: [1]\nslurm: {shards: 0}\n", "t.yaml:4: key 'slurm.shards' must be at least 1");
+  expect_input_error("seeds: [1]\nvariants: [cv]\n", "t.yaml:4: key 'variants' applies to command closed-loop only");
+  expect_input_error("seedz: [1]\nseeds: [1]\n", "t.yaml:3: unknown key 'seedz'");
+}
+
 }  // namespace
 }  // namespace trajfuse::sim
