@@ -3,7 +3,7 @@
 #include <cctype>
 #include <filesystem>
 
-#include "predictor/config_reader.hpp"
+#include "predictor/config_keys.hpp"
 #include "predictor/errors.hpp"
 #include "scenario/scenario.hpp"
 
@@ -32,183 +32,165 @@ void read_optional(YamlMap& m, const std::string& key, std::optional<double>& v)
   v = x;
 }
 
-void read_road(YamlMap& m, Road& road) {
+// The road keys of the family the scenario names: another family's key is unknown.
+void declare_road(ConfigKeys& k, Road& road) {
   std::visit(
       [&](auto& r) {
         using R = std::decay_t<decltype(r)>;
         if constexpr (std::is_same_v<R, HighwayRoad>) {
-          m.read("length", r.length);
-          m.read("lanes", r.lanes);
-          m.read("speed_limit", r.speed_limit);
+          k.add("road.length", r.length);
+          k.add("road.lanes", r.lanes);
+          k.add("road.speed_limit", r.speed_limit);
         } else if constexpr (std::is_same_v<R, StopAndGoRoad>) {
-          m.read("length", r.length);
-          m.read("lanes", r.lanes);
-          m.read("speed_limit", r.speed_limit);
-          m.read("bottleneck_start", r.bottleneck_start);
-          m.read("bottleneck_length", r.bottleneck_length);
-          m.read("bottleneck_lanes", r.bottleneck_lanes);
-          m.read("bottleneck_speed", r.bottleneck_speed);
+          k.add("road.length", r.length);
+          k.add("road.lanes", r.lanes);
+          k.add("road.speed_limit", r.speed_limit);
+          k.add("road.bottleneck_start", r.bottleneck_start);
+          k.add("road.bottleneck_length", r.bottleneck_length);
+          k.add("road.bottleneck_lanes", r.bottleneck_lanes);
+          k.add("road.bottleneck_speed", r.bottleneck_speed);
         } else if constexpr (std::is_same_v<R, OnrampMergeRoad>) {
-          m.read("upstream_length", r.upstream_length);
-          m.read("merge_length", r.merge_length);
-          m.read("downstream_length", r.downstream_length);
-          m.read("lanes", r.lanes);
-          m.read("speed_limit", r.speed_limit);
-          m.read("ramp_length", r.ramp_length);
-          m.read("ramp_angle", r.ramp_angle);
-          m.read("ramp_speed", r.ramp_speed);
-          m.read("ramp_share", r.ramp_share);
+          k.add("road.upstream_length", r.upstream_length);
+          k.add("road.merge_length", r.merge_length);
+          k.add("road.downstream_length", r.downstream_length);
+          k.add("road.lanes", r.lanes);
+          k.add("road.speed_limit", r.speed_limit);
+          k.add("road.ramp_length", r.ramp_length);
+          k.add("road.ramp_angle", r.ramp_angle);
+          k.add("road.ramp_speed", r.ramp_speed);
+          k.add("road.ramp_share", r.ramp_share);
         } else if constexpr (std::is_same_v<R, UrbanGridRoad>) {
-          m.read("rows", r.rows);
-          m.read("cols", r.cols);
-          m.read("block_length", r.block_length);
-          m.read("arm_length", r.arm_length);
-          m.read("lanes", r.lanes);
-          m.read("speed_limit", r.speed_limit);
-          m.read("green_time", r.green_time);
-          m.read("yellow_time", r.yellow_time);
+          k.add("road.rows", r.rows);
+          k.add("road.cols", r.cols);
+          k.add("road.block_length", r.block_length);
+          k.add("road.arm_length", r.arm_length);
+          k.add("road.lanes", r.lanes);
+          k.add("road.speed_limit", r.speed_limit);
+          k.add("road.green_time", r.green_time);
+          k.add("road.yellow_time", r.yellow_time);
         } else if constexpr (std::is_same_v<R, CurvesRoad>) {
-          m.read("radii", r.radii);
-          m.read("bend_angle", r.bend_angle);
-          m.read("straight_length", r.straight_length);
-          m.read("lanes", r.lanes);
-          m.read("speed_limit", r.speed_limit);
-          m.read("lateral_accel", r.lateral_accel);
-          m.read("shape_step", r.shape_step);
+          k.add("road.radii", r.radii);
+          k.add("road.bend_angle", r.bend_angle);
+          k.add("road.straight_length", r.straight_length);
+          k.add("road.lanes", r.lanes);
+          k.add("road.speed_limit", r.speed_limit);
+          k.add("road.lateral_accel", r.lateral_accel);
+          k.add("road.shape_step", r.shape_step);
         } else if constexpr (std::is_same_v<R, RoundaboutRoad>) {
-          m.read("arms", r.arms);
-          m.read("radius", r.radius);
-          m.read("arm_length", r.arm_length);
-          m.read("ring_lanes", r.ring_lanes);
-          m.read("ring_speed", r.ring_speed);
-          m.read("arm_speed", r.arm_speed);
-          m.read("shape_step", r.shape_step);
+          k.add("road.arms", r.arms);
+          k.add("road.radius", r.radius);
+          k.add("road.arm_length", r.arm_length);
+          k.add("road.ring_lanes", r.ring_lanes);
+          k.add("road.ring_speed", r.ring_speed);
+          k.add("road.arm_speed", r.arm_speed);
+          k.add("road.shape_step", r.shape_step);
         }
       },
       road);
-  m.finish();
 }
 
-void read_vehicle_class(YamlMap m, VehicleClass& v) {
-  m.read("length", v.length);
-  m.read("width", v.width);
-  m.read("accel", v.accel);
-  m.read("decel", v.decel);
-  m.read("emergency_decel", v.emergency_decel);
-  m.read("max_speed", v.max_speed);
-  m.read("min_gap", v.min_gap);
-  m.finish();
+void declare_vehicle_class(ConfigKeys& k, const std::string& p, VehicleClass& v) {
+  k.add(p + "length", v.length)
+      .add(p + "width", v.width)
+      .add(p + "accel", v.accel)
+      .add(p + "decel", v.decel)
+      .add(p + "emergency_decel", v.emergency_decel)
+      .add(p + "max_speed", v.max_speed)
+      .add(p + "min_gap", v.min_gap);
 }
 
-void read_traffic(YamlMap m, Traffic& t) {
-  m.read("demand", t.demand);
-  m.read("truck_share", t.truck_share);
-  m.read("speed_dev", t.speed_dev);
-  read_vehicle_class(m.child("car"), t.car);
-  read_vehicle_class(m.child("truck"), t.truck);
-  m.finish();
+void declare_traffic(ConfigKeys& k, Traffic& t) {
+  k.add("traffic.demand", t.demand).add("traffic.truck_share", t.truck_share).add("traffic.speed_dev", t.speed_dev);
+  declare_vehicle_class(k, "traffic.car.", t.car);
+  declare_vehicle_class(k, "traffic.truck.", t.truck);
 }
 
-void read_stressors(YamlMap m, Stressors& st) {
-  {
-    YamlMap d = m.child("drivers");
-    read_optional(d, "sigma", st.drivers.sigma);
-    read_optional(d, "tau", st.drivers.tau);
-    d.finish();
-  }
-  {
-    YamlMap a = m.child("assertive_lane_changes");
-    auto& lc = st.assertive_lane_changes;
-    a.read("share", lc.share);
-    a.read("lc_assertive", lc.lc_assertive);
-    a.read("lc_speed_gain", lc.lc_speed_gain);
-    a.read("lc_cooperative", lc.lc_cooperative);
-    a.read("lc_impatience", lc.lc_impatience);
-    a.read("min_gap", lc.min_gap);
-    a.finish();
-  }
-  {
-    YamlMap h = m.child("hard_braking");
-    auto& hb = st.hard_braking;
-    h.read("rate", hb.rate);
-    h.read("vehicle_share", hb.vehicle_share);
-    read_range(h, "decel", hb.decel);
-    read_range(h, "duration", hb.duration);
-    h.read("min_speed", hb.min_speed);
-    h.finish();
-  }
-  {
-    YamlMap b = m.child("acceleration_bursts");
-    auto& ab = st.acceleration_bursts;
-    b.read("rate", ab.rate);
-    b.read("vehicle_share", ab.vehicle_share);
-    read_range(b, "accel", ab.accel);
-    read_range(b, "duration", ab.duration);
-    b.read("min_gap_ahead", ab.min_gap_ahead);
-    b.finish();
-  }
-  {
-    YamlMap c = m.child("cut_ins");
-    auto& ci = st.cut_ins;
-    c.read("rate", ci.rate);
-    c.read("vehicle_share", ci.vehicle_share);
-    read_range(c, "gap_behind", ci.gap_behind);
-    c.read("min_speed", ci.min_speed);
-    c.read("duration", ci.duration);
-    c.finish();
-  }
-  {
-    YamlMap r = m.child("right_of_way_violations");
-    auto& row = st.right_of_way_violations;
-    r.read("rate", row.rate);
-    r.read("vehicle_share", row.vehicle_share);
-    r.read("approach_distance", row.approach_distance);
-    r.read("duration", row.duration);
-    r.finish();
-  }
-  if (m.has("ego_events")) {
-    const YAML::Node list = m.raw("ego_events");
-    if (!list.IsNull() && !list.IsSequence()) m.fail("ego_events", "must be a list of events");
-    for (std::size_t i = 0; list.IsSequence() && i < list.size(); ++i) {
-      YamlMap e(list[i], m.file(), m.key_path("ego_events") + "[" + std::to_string(i) + "]");
-      EgoEvent ev;
-      e.read("kind", ev.kind);
-      e.read("at", ev.at);
-      e.read("side", ev.side);
-      e.read("behind", ev.behind);
-      e.read("speed_delta", ev.speed_delta);
-      e.read("gap", ev.gap);
-      e.read("lane_change_duration", ev.lane_change_duration);
-      e.read("cut_speed_delta", ev.cut_speed_delta);
-      e.read("brake_decel", ev.brake_decel);
-      e.read("brake_delay", ev.brake_delay);
-      e.read("brake_duration", ev.brake_duration);
-      e.read("pre_brake_decel", ev.pre_brake_decel);
-      e.read("pre_brake_duration", ev.pre_brake_duration);
-      e.read("free_approach", ev.free_approach);
-      e.read("ahead", ev.ahead);
-      e.read("pull_accel", ev.pull_accel);
-      e.read("route", ev.route);
-      e.read("trigger_distance", ev.trigger_distance);
-      e.read("runner_speed", ev.runner_speed);
-      e.read("arrival_offset", ev.arrival_offset);
-      e.read("runner_accel", ev.runner_accel);
-      e.finish();
-      st.ego_events.push_back(std::move(ev));
-    }
-  }
-  m.finish();
+ConfigKeys::CustomRead range_of(Range& r) {
+  return [&r](YamlMap& m, const std::string& key) { read_range(m, key, r); };
+}
+
+ConfigKeys::CustomRead optional_of(std::optional<double>& v) {
+  return [&v](YamlMap& m, const std::string& key) { read_optional(m, key, v); };
+}
+
+void declare_ego_event(ConfigKeys& k, EgoEvent& ev) {
+  k.add("kind", ev.kind)
+      .add("at", ev.at)
+      .add("side", ev.side)
+      .add("behind", ev.behind)
+      .add("speed_delta", ev.speed_delta)
+      .add("gap", ev.gap)
+      .add("lane_change_duration", ev.lane_change_duration)
+      .add("cut_speed_delta", ev.cut_speed_delta)
+      .add("brake_decel", ev.brake_decel)
+      .add("brake_delay", ev.brake_delay)
+      .add("brake_duration", ev.brake_duration)
+      .add("pre_brake_decel", ev.pre_brake_decel)
+      .add("pre_brake_duration", ev.pre_brake_duration)
+      .add("free_approach", ev.free_approach)
+      .add("ahead", ev.ahead)
+      .add("pull_accel", ev.pull_accel)
+      .add("route", ev.route)
+      .add("trigger_distance", ev.trigger_distance)
+      .add("runner_speed", ev.runner_speed)
+      .add("arrival_offset", ev.arrival_offset)
+      .add("runner_accel", ev.runner_accel);
+}
+
+void declare_stressors(ConfigKeys& k, Stressors& st) {
+  const std::string p = "stressors.";
+  k.add_custom(p + "drivers.sigma", optional_of(st.drivers.sigma)).add_custom(p + "drivers.tau", optional_of(st.drivers.tau));
+  auto& lc = st.assertive_lane_changes;
+  const std::string a = p + "assertive_lane_changes.";
+  k.add(a + "share", lc.share)
+      .add(a + "lc_assertive", lc.lc_assertive)
+      .add(a + "lc_speed_gain", lc.lc_speed_gain)
+      .add(a + "lc_cooperative", lc.lc_cooperative)
+      .add(a + "lc_impatience", lc.lc_impatience)
+      .add(a + "min_gap", lc.min_gap);
+  auto& hb = st.hard_braking;
+  const std::string h = p + "hard_braking.";
+  k.add(h + "rate", hb.rate)
+      .add(h + "vehicle_share", hb.vehicle_share)
+      .add_custom(h + "decel", range_of(hb.decel))
+      .add_custom(h + "duration", range_of(hb.duration))
+      .add(h + "min_speed", hb.min_speed);
+  auto& ab = st.acceleration_bursts;
+  const std::string b = p + "acceleration_bursts.";
+  k.add(b + "rate", ab.rate)
+      .add(b + "vehicle_share", ab.vehicle_share)
+      .add_custom(b + "accel", range_of(ab.accel))
+      .add_custom(b + "duration", range_of(ab.duration))
+      .add(b + "min_gap_ahead", ab.min_gap_ahead);
+  auto& ci = st.cut_ins;
+  const std::string c = p + "cut_ins.";
+  k.add(c + "rate", ci.rate)
+      .add(c + "vehicle_share", ci.vehicle_share)
+      .add_custom(c + "gap_behind", range_of(ci.gap_behind))
+      .add(c + "min_speed", ci.min_speed)
+      .add(c + "duration", ci.duration);
+  auto& row = st.right_of_way_violations;
+  const std::string r = p + "right_of_way_violations.";
+  k.add(r + "rate", row.rate)
+      .add(r + "vehicle_share", row.vehicle_share)
+      .add(r + "approach_distance", row.approach_distance)
+      .add(r + "duration", row.duration);
+  k.add_list(p + "ego_events",
+             [&st](ConfigKeys& e, const ConfigKeys::EntryInfo&) { declare_ego_event(e, st.ego_events.emplace_back()); },
+             {"must be a list of events", 0, ""});
 }
 
 // ego.speed_profile (docs/scenarios.md); every range is checked here, where
 // the error can still name the file and line.
 EgoSpeedProfile read_ego_speed_profile(YamlMap m) {
   EgoSpeedProfile p;
-  read_range(m, "speed", p.speed);
-  m.read("stop_share", p.stop_share);
-  read_range(m, "accel", p.accel);
-  read_range(m, "decel", p.decel);
-  read_range(m, "hold", p.hold);
+  ConfigKeys k;
+  k.add_custom("speed", range_of(p.speed))
+      .add("stop_share", p.stop_share)
+      .add_custom("accel", range_of(p.accel))
+      .add_custom("decel", range_of(p.decel))
+      .add_custom("hold", range_of(p.hold));
+  k.read_into(m);
   m.finish();
   auto check = [&](const std::string& key, const Range& r, double min_lo, bool positive) {
     if (!(r.lo <= r.hi) || !(r.lo >= min_lo) || (positive && !(r.lo > 0))) {
@@ -225,13 +207,40 @@ EgoSpeedProfile read_ego_speed_profile(YamlMap m) {
   return p;
 }
 
+// The ego (absent or null: none): its speed profile and sample radius are
+// checked where they stand.
+void read_ego(YamlMap& root, const std::string& key, std::optional<Ego>& out) {
+  if (!root.has(key) || root.raw(key).IsNull()) return;
+  YamlMap e = root.child(key);
+  Ego ego;
+  ConfigKeys k;
+  k.add("id", ego.id)
+      .add_custom("depart", optional_of(ego.depart))
+      .add("route", ego.route)
+      .add("type", ego.type)
+      .add_custom("speed_profile",
+                  [&ego](YamlMap& m, const std::string& sp) {
+                    if (m.has(sp)) ego.speed_profile = read_ego_speed_profile(m.child(sp));
+                  })
+      .add_custom("sample_radius", [&ego](YamlMap& m, const std::string& r) {
+        if (!m.has(r)) return;
+        read_optional(m, r, ego.sample_radius);
+        if (!(*ego.sample_radius > 0)) m.fail(r, "must be positive (m)");
+      });
+  k.read_into(e);
+  e.finish();
+  out = std::move(ego);
+}
+
 void read_external(YamlMap m, ExternalScenario& e, const std::string& base_dir) {
-  m.read("config", e.config);
-  m.read("net", e.net);
-  m.read("routes", e.routes);
-  m.read("additional", e.additional);
-  read_optional(m, "step_length", e.step_length);
-  m.read("args", e.args);
+  ConfigKeys k;
+  k.add("config", e.config)
+      .add("net", e.net)
+      .add("routes", e.routes)
+      .add("additional", e.additional)
+      .add_custom("step_length", optional_of(e.step_length))
+      .add("args", e.args);
+  k.read_into(m);
   m.finish();
   auto must_exist = [&](const std::string& key, const std::string& file) {
     if (file.empty()) return;
@@ -266,56 +275,35 @@ Scenario from_node(const YAML::Node& node, const std::string& name, const std::s
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
     }
   }
-  root.read("name", s.name);
-  root.read("description", s.description);
-  root.read("duration", s.duration);
-  root.read("warmup", s.warmup);
-
+  // The family is read first: it decides the defaults and which road keys exist.
+  ConfigKeys k;
+  k.add("name", s.name).add("description", s.description).add("duration", s.duration).add("warmup", s.warmup);
   if (fam == Family::kSumo) {
-    if (root.has("road")) root.fail("road", "does not apply to an existing SUMO scenario (family sumo)");
-    if (root.has("traffic")) root.fail("traffic", "does not apply to an existing SUMO scenario (family sumo)");
-    ExternalScenario e;
-    read_external(root.child("sumo"), e, base_dir);
-    s.road = std::move(e);
+    k.add_check("", [](YamlMap& m) {
+      if (m.has("road")) m.fail("road", "does not apply to an existing SUMO scenario (family sumo)");
+      if (m.has("traffic")) m.fail("traffic", "does not apply to an existing SUMO scenario (family sumo)");
+    });
+    k.add_section("sumo", [&s, &base_dir](YamlMap& m) {
+      ExternalScenario e;
+      read_external(m, e, base_dir);
+      s.road = std::move(e);
+    });
   } else {
-    if (root.has("sumo")) root.fail("sumo", "applies only to family sumo");
-    YamlMap road = root.child("road");
-    read_road(road, s.road);
-    read_traffic(root.child("traffic"), s.traffic);
+    k.add_check("", [](YamlMap& m) {
+      if (m.has("sumo")) m.fail("sumo", "applies only to family sumo");
+    });
+    declare_road(k, s.road);
+    declare_traffic(k, s.traffic);
   }
-  read_stressors(root.child("stressors"), s.stressors);
-
-  {
-    YamlMap p = root.child("perception");
-    p.read("position_sigma", s.perception.position_sigma);
-    p.read("drop_probability", s.perception.drop_probability);
-    p.read("latency", s.perception.latency);
-    p.finish();
-  }
-  {
-    YamlMap c = root.child("collisions");
-    c.read("action", s.collisions.action);
-    c.read("check_junctions", s.collisions.check_junctions);
-    c.read("time_to_teleport", s.collisions.time_to_teleport);
-    c.finish();
-  }
-  if (root.has("ego") && !root.raw("ego").IsNull()) {
-    YamlMap e = root.child("ego");
-    Ego ego;
-    e.read("id", ego.id);
-    read_optional(e, "depart", ego.depart);
-    e.read("route", ego.route);
-    e.read("type", ego.type);
-    if (e.has("speed_profile")) ego.speed_profile = read_ego_speed_profile(e.child("speed_profile"));
-    if (e.has("sample_radius")) {
-      read_optional(e, "sample_radius", ego.sample_radius);
-      if (!(*ego.sample_radius > 0)) e.fail("sample_radius", "must be positive (m)");
-    }
-    e.finish();
-    s.ego = std::move(ego);
-  } else if (root.has("ego")) {
-    root.raw("ego");
-  }
+  declare_stressors(k, s.stressors);
+  k.add("perception.position_sigma", s.perception.position_sigma)
+      .add("perception.drop_probability", s.perception.drop_probability)
+      .add("perception.latency", s.perception.latency)
+      .add("collisions.action", s.collisions.action)
+      .add("collisions.check_junctions", s.collisions.check_junctions)
+      .add("collisions.time_to_teleport", s.collisions.time_to_teleport)
+      .add_custom("ego", [&s](YamlMap& m, const std::string& key) { read_ego(m, key, s.ego); });
+  k.read_into(root);
   root.finish();
   validate_scenario(s, name);
   return s;

@@ -90,6 +90,18 @@ TEST(ScenarioYaml, UnknownKeyIsAnErrorNamingItsPathAndLine) {
   EXPECT_NE(err.find("unknown key 'stressors.hard_braking.rat'"), std::string::npos) << err;
 }
 
+TEST(ScenarioYaml, HostileEgoEventsNameFileLineAndTheEventsKeyPath) {
+  const std::string head = "family: highway\nstressors:\n  ego_events:\n    - kind: cut_in\n";
+  EXPECT_EQ(error_of([&] { scenario_from_yaml(head + "    - kind: cut_in\n      brake_decl: 3\n", "s.yaml", ""); }),
+            "s.yaml:6: unknown key 'stressors.ego_events[1].brake_decl'");
+  EXPECT_EQ(error_of([&] { scenario_from_yaml(head + "    - at: soon\n", "s.yaml", ""); }),
+            "s.yaml:5: key 'stressors.ego_events[1].at' must be a number");
+  EXPECT_EQ(error_of([] { scenario_from_yaml("family: highway\nstressors:\n  ego_events: {a: 1}\n", "s.yaml", ""); }),
+            "s.yaml:3: key 'stressors.ego_events' must be a list of events");
+  EXPECT_EQ(error_of([] { scenario_from_yaml("family: highway\n\nroad:\n  rows: 3\n", "s.yaml", ""); }),
+            "s.yaml:4: unknown key 'road.rows'");
+}
+
 TEST(ScenarioYaml, FamilyOnlyKeysAreRejectedElsewhere) {
   EXPECT_NE(error_of([] { scenario_from_yaml("family: highway\nroad: {rows: 3}\n", "s.yaml", ""); })
                 .find("unknown key 'road.rows'"),
