@@ -267,6 +267,11 @@ ConfigKeys& ConfigKeys::add_entries(const std::string& path, bool is_map, EntryK
     std::size_t i = 0;
     if (is_map) {
       for (const auto& kv : n) {
+        // A name is a scalar: a list or map as a key has no name to report.
+        if (!kv.first.IsScalar()) {
+          throw InputError(m.file() + line_text(kv.first) + ": key '" + m.key_path(k) +
+                           "' holds an entry whose name is not a scalar");
+        }
         const std::string name = kv.first.as<std::string>();
         read_one(kv.second, EntryInfo{i++, name, m.key_path(k) + "." + name, m.file() + line_text(kv.first)});
       }

@@ -222,6 +222,8 @@ TEST(ConfigKeys, EntriesOfTheWrongShapeAreRefused) {
   EXPECT_EQ(doc_error("items:\n  a: 1\n"), "d.yaml:2: key 'items' must be a list of entries");
   EXPECT_EQ(doc_error("sets:\n  named: [1]\n"), "d.yaml:2: key 'sets.named' must be a mapping of names to entries");
   EXPECT_EQ(doc_error("items:\n  - name: a\n  - 7\n"), "d.yaml:3: 'items[1]' must be a mapping of keys to values");
+  EXPECT_EQ(doc_error("sets:\n  named:\n    ? [a, b]\n    : {}\n"),
+            "d.yaml:3: key 'sets.named' holds an entry whose name is not a scalar");
 }
 
 TEST(ConfigKeys, AnEntrysDefaultThatBreaksARuleNamesTheEntrysLine) {
