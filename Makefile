@@ -11,14 +11,15 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_B
 
 # The sanitizer build (tests/fuzz/README.md): clang, no SUMO, every library
 # instrumented for ASan, UBSan and libFuzzer's coverage, the libraries
-# unity-built as the main build is. It holds the fuzz targets and the
+# unity-built as the main build is (precompiled headers off: a batch parses
+# each heavy header once anyway). It holds the fuzz targets and the
 # unit tests that need no SUMO (test_predictor, test_eval, the CLI they run).
 SAN_BUILD ?= build-san
 FUZZ_TIME ?= 600
 SAN_FLAGS = -DCMAKE_CXX_COMPILER=clang++ -DTRAJFUSE_FUZZ=ON -DTRAJFUSE_WITH_SUMO=OFF \
   -DTRAJFUSE_BUILD_BENCH=OFF -DTRAJFUSE_PYTHON=OFF -DTRAJFUSE_WERROR=OFF \
   -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" \
-  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16
+  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16 -DTRAJFUSE_PCH=OFF
 
 .PHONY: deps configure build demo test bench san-build fuzz clean
 
