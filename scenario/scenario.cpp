@@ -124,209 +124,232 @@ Scenario external_scenario(const std::string& name, ExternalScenario files) {
   return s;
 }
 
-void validate_scenario(const Scenario& s, const std::string& where) {
-  auto bad = [&](const std::string& key, const std::string& what) {
+namespace {
+
+// The rules every scenario key is checked with; each failure names the key.
+struct KeyCheck {
+  const std::string& where;
+  [[noreturn]] void bad(const std::string& key, const std::string& what) const {
     throw InputError(where + ": key '" + key + "' " + what);
-  };
-  auto positive = [&](const std::string& key, double v) {
-    if (!(v > 0)) bad(key, "must be positive");
-  };
-  auto share = [&](const std::string& key, double v) {
-    if (!(v >= 0 && v <= 1)) bad(key, "must be between 0 and 1");
-  };
-  auto lanes = [&](const std::string& key, int v) {
-    if (v < 1 || v > 8) bad(key, "must be between 1 and 8");
-  };
-  auto range = [&](const std::string& key, const Range& r) {
-    if (!(r.lo > 0 && r.lo <= r.hi)) bad(key, "must be [lo, hi] with 0 < lo <= hi");
-  };
-
-  if (s.name.empty()) bad("name", "must not be empty");
-  for (char c : s.name) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
-      bad("name", "may hold only letters, digits, '_', '-' and '.' (it is part of sample ids)");
-    }
   }
-  if (!(s.duration > 0) || !whole_ms(s.duration)) bad("duration", "must be positive, in whole milliseconds");
-  if (!(s.warmup >= 0) || !whole_ms(s.warmup)) bad("warmup", "must be >= 0, in whole milliseconds");
+  void positive(const std::string& key, double v) const {
+    if (!(v > 0)) bad(key, "must be positive");
+  }
+  void share(const std::string& key, double v) const {
+    if (!(v >= 0 && v <= 1)) bad(key, "must be between 0 and 1");
+  }
+  void lanes(const std::string& key, int v) const {
+    if (v < 1 || v > 8) bad(key, "must be between 1 and 8");
+  }
+  void range(const std::string& key, const Range& r) const {
+    if (!(r.lo > 0 && r.lo <= r.hi)) bad(key, "must be [lo, hi] with 0 < lo <= hi");
+  }
+};
 
+void validate_road(const Scenario& s, const KeyCheck& ck) {
   std::visit(
       [&](const auto& road) {
         using R = std::decay_t<decltype(road)>;
         if constexpr (std::is_same_v<R, HighwayRoad>) {
-          positive("road.length", road.length);
-          lanes("road.lanes", road.lanes);
-          positive("road.speed_limit", road.speed_limit);
+          ck.positive("road.length", road.length);
+          ck.lanes("road.lanes", road.lanes);
+          ck.positive("road.speed_limit", road.speed_limit);
         } else if constexpr (std::is_same_v<R, StopAndGoRoad>) {
-          positive("road.length", road.length);
-          lanes("road.lanes", road.lanes);
-          positive("road.speed_limit", road.speed_limit);
-          positive("road.bottleneck_start", road.bottleneck_start);
-          positive("road.bottleneck_length", road.bottleneck_length);
+          ck.positive("road.length", road.length);
+          ck.lanes("road.lanes", road.lanes);
+          ck.positive("road.speed_limit", road.speed_limit);
+          ck.positive("road.bottleneck_start", road.bottleneck_start);
+          ck.positive("road.bottleneck_length", road.bottleneck_length);
           if (road.bottleneck_start + road.bottleneck_length >= road.length) {
-            bad("road.bottleneck_length", "must end before the road does");
+            ck.bad("road.bottleneck_length", "must end before the road does");
           }
-          lanes("road.bottleneck_lanes", road.bottleneck_lanes);
-          positive("road.bottleneck_speed", road.bottleneck_speed);
+          ck.lanes("road.bottleneck_lanes", road.bottleneck_lanes);
+          ck.positive("road.bottleneck_speed", road.bottleneck_speed);
         } else if constexpr (std::is_same_v<R, OnrampMergeRoad>) {
-          positive("road.upstream_length", road.upstream_length);
-          positive("road.merge_length", road.merge_length);
-          positive("road.downstream_length", road.downstream_length);
-          lanes("road.lanes", road.lanes);
-          if (road.lanes > 7) bad("road.lanes", "must be at most 7 (the merge adds one)");
-          positive("road.speed_limit", road.speed_limit);
-          positive("road.ramp_length", road.ramp_length);
-          if (!(road.ramp_angle > 0 && road.ramp_angle < 90)) bad("road.ramp_angle", "must be between 0 and 90 degrees");
-          positive("road.ramp_speed", road.ramp_speed);
-          share("road.ramp_share", road.ramp_share);
+          ck.positive("road.upstream_length", road.upstream_length);
+          ck.positive("road.merge_length", road.merge_length);
+          ck.positive("road.downstream_length", road.downstream_length);
+          ck.lanes("road.lanes", road.lanes);
+          if (road.lanes > 7) ck.bad("road.lanes", "must be at most 7 (the merge adds one)");
+          ck.positive("road.speed_limit", road.speed_limit);
+          ck.positive("road.ramp_length", road.ramp_length);
+          if (!(road.ramp_angle > 0 && road.ramp_angle < 90)) ck.bad("road.ramp_angle", "must be between 0 and 90 degrees");
+          ck.positive("road.ramp_speed", road.ramp_speed);
+          ck.share("road.ramp_share", road.ramp_share);
         } else if constexpr (std::is_same_v<R, UrbanGridRoad>) {
           if (road.rows < 1 || road.cols < 1 || road.rows * road.cols < 2) {
-            bad("road.rows", "and road.cols must give at least two junctions");
+            ck.bad("road.rows", "and road.cols must give at least two junctions");
           }
-          if (road.rows > 10 || road.cols > 10) bad("road.rows", "and road.cols must be at most 10");
-          positive("road.block_length", road.block_length);
-          positive("road.arm_length", road.arm_length);
-          lanes("road.lanes", road.lanes);
-          positive("road.speed_limit", road.speed_limit);
-          if (road.green_time < 1) bad("road.green_time", "must be at least 1 s");
-          if (road.yellow_time < 1) bad("road.yellow_time", "must be at least 1 s");
+          if (road.rows > 10 || road.cols > 10) ck.bad("road.rows", "and road.cols must be at most 10");
+          ck.positive("road.block_length", road.block_length);
+          ck.positive("road.arm_length", road.arm_length);
+          ck.lanes("road.lanes", road.lanes);
+          ck.positive("road.speed_limit", road.speed_limit);
+          if (road.green_time < 1) ck.bad("road.green_time", "must be at least 1 s");
+          if (road.yellow_time < 1) ck.bad("road.yellow_time", "must be at least 1 s");
         } else if constexpr (std::is_same_v<R, CurvesRoad>) {
-          if (road.radii.empty()) bad("road.radii", "must list at least one radius");
-          for (double r : road.radii) positive("road.radii", r);
-          if (!(road.bend_angle > 0 && road.bend_angle <= 180)) bad("road.bend_angle", "must be in (0, 180] degrees");
-          positive("road.straight_length", road.straight_length);
-          lanes("road.lanes", road.lanes);
-          positive("road.speed_limit", road.speed_limit);
-          positive("road.lateral_accel", road.lateral_accel);
-          positive("road.shape_step", road.shape_step);
+          if (road.radii.empty()) ck.bad("road.radii", "must list at least one radius");
+          for (double r : road.radii) ck.positive("road.radii", r);
+          if (!(road.bend_angle > 0 && road.bend_angle <= 180)) ck.bad("road.bend_angle", "must be in (0, 180] degrees");
+          ck.positive("road.straight_length", road.straight_length);
+          ck.lanes("road.lanes", road.lanes);
+          ck.positive("road.speed_limit", road.speed_limit);
+          ck.positive("road.lateral_accel", road.lateral_accel);
+          ck.positive("road.shape_step", road.shape_step);
         } else if constexpr (std::is_same_v<R, RoundaboutRoad>) {
-          if (road.arms < 3 || road.arms > 8) bad("road.arms", "must be between 3 and 8");
-          positive("road.radius", road.radius);
-          positive("road.arm_length", road.arm_length);
-          lanes("road.ring_lanes", road.ring_lanes);
-          if (road.ring_lanes > 3) bad("road.ring_lanes", "must be at most 3");
-          positive("road.ring_speed", road.ring_speed);
-          positive("road.arm_speed", road.arm_speed);
-          positive("road.shape_step", road.shape_step);
+          if (road.arms < 3 || road.arms > 8) ck.bad("road.arms", "must be between 3 and 8");
+          ck.positive("road.radius", road.radius);
+          ck.positive("road.arm_length", road.arm_length);
+          ck.lanes("road.ring_lanes", road.ring_lanes);
+          if (road.ring_lanes > 3) ck.bad("road.ring_lanes", "must be at most 3");
+          ck.positive("road.ring_speed", road.ring_speed);
+          ck.positive("road.arm_speed", road.arm_speed);
+          ck.positive("road.shape_step", road.shape_step);
         } else {
-          if (road.config.empty() && road.net.empty()) bad("sumo", "needs 'config' (a .sumocfg) or 'net'");
-          if (!road.config.empty() && !road.net.empty()) bad("sumo", "takes 'config' or 'net', not both");
+          if (road.config.empty() && road.net.empty()) ck.bad("sumo", "needs 'config' (a .sumocfg) or 'net'");
+          if (!road.config.empty() && !road.net.empty()) ck.bad("sumo", "takes 'config' or 'net', not both");
           if (road.step_length && (!(*road.step_length > 0) || !whole_ms(*road.step_length))) {
-            bad("sumo.step_length", "must be positive, in whole milliseconds");
+            ck.bad("sumo.step_length", "must be positive, in whole milliseconds");
           }
         }
       },
       s.road);
+}
 
+void validate_traffic(const Scenario& s, const KeyCheck& ck) {
   if (s.family != Family::kSumo) {
-    positive("traffic.demand", s.traffic.demand);
-    share("traffic.truck_share", s.traffic.truck_share);
-    if (!(s.traffic.speed_dev >= 0 && s.traffic.speed_dev < 1)) bad("traffic.speed_dev", "must be in [0, 1)");
+    ck.positive("traffic.demand", s.traffic.demand);
+    ck.share("traffic.truck_share", s.traffic.truck_share);
+    if (!(s.traffic.speed_dev >= 0 && s.traffic.speed_dev < 1)) ck.bad("traffic.speed_dev", "must be in [0, 1)");
     for (const auto& [key, v] : {std::pair<std::string, const VehicleClass*>{"traffic.car", &s.traffic.car},
                                  {"traffic.truck", &s.traffic.truck}}) {
-      positive(key + ".length", v->length);
-      positive(key + ".width", v->width);
-      positive(key + ".accel", v->accel);
-      positive(key + ".decel", v->decel);
-      if (!(v->emergency_decel >= v->decel)) bad(key + ".emergency_decel", "must be >= decel");
-      positive(key + ".max_speed", v->max_speed);
-      if (!(v->min_gap >= 0)) bad(key + ".min_gap", "must be >= 0");
+      ck.positive(key + ".length", v->length);
+      ck.positive(key + ".width", v->width);
+      ck.positive(key + ".accel", v->accel);
+      ck.positive(key + ".decel", v->decel);
+      if (!(v->emergency_decel >= v->decel)) ck.bad(key + ".emergency_decel", "must be >= decel");
+      ck.positive(key + ".max_speed", v->max_speed);
+      if (!(v->min_gap >= 0)) ck.bad(key + ".min_gap", "must be >= 0");
     }
   }
+}
 
-  const Stressors& st = s.stressors;
+void validate_stressors(const Stressors& st, const KeyCheck& ck) {
   if (st.drivers.sigma && !(*st.drivers.sigma >= 0 && *st.drivers.sigma <= 1)) {
-    bad("stressors.drivers.sigma", "must be between 0 and 1");
+    ck.bad("stressors.drivers.sigma", "must be between 0 and 1");
   }
-  if (st.drivers.tau && !(*st.drivers.tau > 0)) bad("stressors.drivers.tau", "must be positive");
+  if (st.drivers.tau && !(*st.drivers.tau > 0)) ck.bad("stressors.drivers.tau", "must be positive");
   const auto& lc = st.assertive_lane_changes;
-  share("stressors.assertive_lane_changes.share", lc.share);
-  positive("stressors.assertive_lane_changes.lc_assertive", lc.lc_assertive);
-  if (!(lc.lc_speed_gain >= 0)) bad("stressors.assertive_lane_changes.lc_speed_gain", "must be >= 0");
-  share("stressors.assertive_lane_changes.lc_cooperative", lc.lc_cooperative);
+  ck.share("stressors.assertive_lane_changes.share", lc.share);
+  ck.positive("stressors.assertive_lane_changes.lc_assertive", lc.lc_assertive);
+  if (!(lc.lc_speed_gain >= 0)) ck.bad("stressors.assertive_lane_changes.lc_speed_gain", "must be >= 0");
+  ck.share("stressors.assertive_lane_changes.lc_cooperative", lc.lc_cooperative);
   if (!(lc.lc_impatience >= -1 && lc.lc_impatience <= 1)) {
-    bad("stressors.assertive_lane_changes.lc_impatience", "must be between -1 and 1");
+    ck.bad("stressors.assertive_lane_changes.lc_impatience", "must be between -1 and 1");
   }
-  if (!(lc.min_gap >= 0)) bad("stressors.assertive_lane_changes.min_gap", "must be >= 0");
+  if (!(lc.min_gap >= 0)) ck.bad("stressors.assertive_lane_changes.min_gap", "must be >= 0");
 
   auto event_common = [&](const std::string& key, double rate, double vshare) {
-    if (!(rate >= 0)) bad(key + ".rate", "must be >= 0 (events per vehicle-hour)");
-    share(key + ".vehicle_share", vshare);
+    if (!(rate >= 0)) ck.bad(key + ".rate", "must be >= 0 (events per vehicle-hour)");
+    ck.share(key + ".vehicle_share", vshare);
   };
   const auto& hb = st.hard_braking;
   event_common("stressors.hard_braking", hb.rate, hb.vehicle_share);
-  range("stressors.hard_braking.decel", hb.decel);
-  if (hb.decel.hi > kMaxHardBrakingDecel) bad("stressors.hard_braking.decel", "must be at most 8 m/s^2");
-  range("stressors.hard_braking.duration", hb.duration);
-  if (!(hb.min_speed >= 0)) bad("stressors.hard_braking.min_speed", "must be >= 0");
+  ck.range("stressors.hard_braking.decel", hb.decel);
+  if (hb.decel.hi > kMaxHardBrakingDecel) ck.bad("stressors.hard_braking.decel", "must be at most 8 m/s^2");
+  ck.range("stressors.hard_braking.duration", hb.duration);
+  if (!(hb.min_speed >= 0)) ck.bad("stressors.hard_braking.min_speed", "must be >= 0");
   const auto& ab = st.acceleration_bursts;
   event_common("stressors.acceleration_bursts", ab.rate, ab.vehicle_share);
-  range("stressors.acceleration_bursts.accel", ab.accel);
-  range("stressors.acceleration_bursts.duration", ab.duration);
-  if (!(ab.min_gap_ahead >= 0)) bad("stressors.acceleration_bursts.min_gap_ahead", "must be >= 0");
+  ck.range("stressors.acceleration_bursts.accel", ab.accel);
+  ck.range("stressors.acceleration_bursts.duration", ab.duration);
+  if (!(ab.min_gap_ahead >= 0)) ck.bad("stressors.acceleration_bursts.min_gap_ahead", "must be >= 0");
   const auto& ci = st.cut_ins;
   event_common("stressors.cut_ins", ci.rate, ci.vehicle_share);
-  range("stressors.cut_ins.gap_behind", ci.gap_behind);
-  if (!(ci.min_speed >= 0)) bad("stressors.cut_ins.min_speed", "must be >= 0");
-  positive("stressors.cut_ins.duration", ci.duration);
+  ck.range("stressors.cut_ins.gap_behind", ci.gap_behind);
+  if (!(ci.min_speed >= 0)) ck.bad("stressors.cut_ins.min_speed", "must be >= 0");
+  ck.positive("stressors.cut_ins.duration", ci.duration);
   const auto& row = st.right_of_way_violations;
   event_common("stressors.right_of_way_violations", row.rate, row.vehicle_share);
-  positive("stressors.right_of_way_violations.approach_distance", row.approach_distance);
-  positive("stressors.right_of_way_violations.duration", row.duration);
+  ck.positive("stressors.right_of_way_violations.approach_distance", row.approach_distance);
+  ck.positive("stressors.right_of_way_violations.duration", row.duration);
+}
+
+void validate_ego_events(const Scenario& s, const KeyCheck& ck) {
+  const Stressors& st = s.stressors;
   for (std::size_t i = 0; i < st.ego_events.size(); ++i) {
     const EgoEvent& e = st.ego_events[i];
     const std::string k = "stressors.ego_events[" + std::to_string(i) + "]";
-    if (!s.ego) bad(k, "needs an ego (key 'ego')");
+    if (!s.ego) ck.bad(k, "needs an ego (key 'ego')");
     if (e.kind != "cut_in" && e.kind != "pull_out" && e.kind != "red_light_runner" && e.kind != "turn_across" &&
         e.kind != "ramp_merge") {
-      bad(k + ".kind", "must be cut_in, pull_out, red_light_runner, turn_across or ramp_merge");
+      ck.bad(k + ".kind", "must be cut_in, pull_out, red_light_runner, turn_across or ramp_merge");
     }
-    if (!(e.at >= 0)) bad(k + ".at", "must be >= 0");
-    if (e.side != "left" && e.side != "right") bad(k + ".side", "must be left or right");
-    if (!(e.behind >= 0)) bad(k + ".behind", "must be >= 0");
-    if (!(e.gap >= 0)) bad(k + ".gap", "must be >= 0");
-    positive(k + ".lane_change_duration", e.lane_change_duration);
-    if (!(e.brake_decel >= 0 && e.brake_decel <= 9.0)) bad(k + ".brake_decel", "must be in [0, 9]");
-    if (!(e.brake_delay >= 0)) bad(k + ".brake_delay", "must be >= 0");
-    positive(k + ".brake_duration", e.brake_duration);
-    if (!(e.pre_brake_decel >= 0 && e.pre_brake_decel <= 9.0)) bad(k + ".pre_brake_decel", "must be in [0, 9]");
-    if (!(e.pre_brake_duration >= 0 && e.pre_brake_duration <= 20.0)) bad(k + ".pre_brake_duration", "must be in [0, 20] s");
-    positive(k + ".trigger_distance", e.trigger_distance);
-    if (!(e.runner_speed >= 0 && e.runner_speed <= 30.0)) bad(k + ".runner_speed", "must be in [0, 30] m/s (0 = the approach's limit)");
-    if (!(std::fabs(e.arrival_offset) <= 10.0)) bad(k + ".arrival_offset", "must be in [-10, 10] s");
-    if (!(e.runner_accel >= 0 && e.runner_accel <= 6.0)) bad(k + ".runner_accel", "must be in [0, 6] m/s^2");
-    if (!(e.ahead >= 0 && e.ahead <= 200.0)) bad(k + ".ahead", "must be in [0, 200] m");
-    if (!(e.pull_accel > 0 && e.pull_accel <= 6.0)) bad(k + ".pull_accel", "must be in (0, 6] m/s^2");
+    if (!(e.at >= 0)) ck.bad(k + ".at", "must be >= 0");
+    if (e.side != "left" && e.side != "right") ck.bad(k + ".side", "must be left or right");
+    if (!(e.behind >= 0)) ck.bad(k + ".behind", "must be >= 0");
+    if (!(e.gap >= 0)) ck.bad(k + ".gap", "must be >= 0");
+    ck.positive(k + ".lane_change_duration", e.lane_change_duration);
+    if (!(e.brake_decel >= 0 && e.brake_decel <= 9.0)) ck.bad(k + ".brake_decel", "must be in [0, 9]");
+    if (!(e.brake_delay >= 0)) ck.bad(k + ".brake_delay", "must be >= 0");
+    ck.positive(k + ".brake_duration", e.brake_duration);
+    if (!(e.pre_brake_decel >= 0 && e.pre_brake_decel <= 9.0)) ck.bad(k + ".pre_brake_decel", "must be in [0, 9]");
+    if (!(e.pre_brake_duration >= 0 && e.pre_brake_duration <= 20.0)) ck.bad(k + ".pre_brake_duration", "must be in [0, 20] s");
+    ck.positive(k + ".trigger_distance", e.trigger_distance);
+    if (!(e.runner_speed >= 0 && e.runner_speed <= 30.0)) ck.bad(k + ".runner_speed", "must be in [0, 30] m/s (0 = the approach's limit)");
+    if (!(std::fabs(e.arrival_offset) <= 10.0)) ck.bad(k + ".arrival_offset", "must be in [-10, 10] s");
+    if (!(e.runner_accel >= 0 && e.runner_accel <= 6.0)) ck.bad(k + ".runner_accel", "must be in [0, 6] m/s^2");
+    if (!(e.ahead >= 0 && e.ahead <= 200.0)) ck.bad(k + ".ahead", "must be in [0, 200] m");
+    if (!(e.pull_accel > 0 && e.pull_accel <= 6.0)) ck.bad(k + ".pull_accel", "must be in (0, 6] m/s^2");
     if (e.kind == "red_light_runner" && e.route.size() < 2) {
-      bad(k + ".route", "needs the crossing approach edge and at least one edge after the junction");
+      ck.bad(k + ".route", "needs the crossing approach edge and at least one edge after the junction");
     }
-    if (!(e.turn_speed > 0 && e.turn_speed <= 15.0)) bad(k + ".turn_speed", "must be in (0, 15] m/s");
-    if (!(e.merge_speed >= 0 && e.merge_speed <= 30.0)) bad(k + ".merge_speed", "must be in [0, 30] m/s");
-    if (!(e.merge_accel > 0 && e.merge_accel <= 6.0)) bad(k + ".merge_accel", "must be in (0, 6] m/s^2");
+    if (!(e.turn_speed > 0 && e.turn_speed <= 15.0)) ck.bad(k + ".turn_speed", "must be in (0, 15] m/s");
+    if (!(e.merge_speed >= 0 && e.merge_speed <= 30.0)) ck.bad(k + ".merge_speed", "must be in [0, 30] m/s");
+    if (!(e.merge_accel > 0 && e.merge_accel <= 6.0)) ck.bad(k + ".merge_accel", "must be in (0, 6] m/s^2");
     if (e.kind == "turn_across" && e.route.size() < 2) {
-      bad(k + ".route", "needs the oncoming approach edge and the edge it turns into");
+      ck.bad(k + ".route", "needs the oncoming approach edge and the edge it turns into");
     }
     if (e.kind == "ramp_merge" && e.route.size() < 2) {
-      bad(k + ".route", "needs the ramp edge and the acceleration lane's edge");
+      ck.bad(k + ".route", "needs the ramp edge and the acceleration lane's edge");
     }
   }
+}
+
+}  // namespace
+
+void validate_scenario(const Scenario& s, const std::string& where) {
+  const KeyCheck ck{where};
+  if (s.name.empty()) ck.bad("name", "must not be empty");
+  for (char c : s.name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
+      ck.bad("name", "may hold only letters, digits, '_', '-' and '.' (it is part of sample ids)");
+    }
+  }
+  if (!(s.duration > 0) || !whole_ms(s.duration)) ck.bad("duration", "must be positive, in whole milliseconds");
+  if (!(s.warmup >= 0) || !whole_ms(s.warmup)) ck.bad("warmup", "must be >= 0, in whole milliseconds");
+
+  validate_road(s, ck);
+  validate_traffic(s, ck);
+  validate_stressors(s.stressors, ck);
+  validate_ego_events(s, ck);
 
   s.perception.validate(where);
 
   const std::string& a = s.collisions.action;
   if (a != "none" && a != "warn" && a != "teleport" && a != "remove") {
-    bad("collisions.action", "must be one of none, warn, teleport, remove");
+    ck.bad("collisions.action", "must be one of none, warn, teleport, remove");
   }
   if (!(s.collisions.time_to_teleport == -1 || s.collisions.time_to_teleport > 0)) {
-    bad("collisions.time_to_teleport", "must be positive or -1 (never)");
+    ck.bad("collisions.time_to_teleport", "must be positive or -1 (never)");
   }
 
   if (s.ego) {
-    if (s.ego->id.empty()) bad("ego.id", "must not be empty");
-    if (s.ego->depart && !(*s.ego->depart >= 0)) bad("ego.depart", "must be >= 0");
-    if (!s.ego->depart && !s.ego->route.empty()) bad("ego.route", "needs ego.depart (the ego is inserted)");
+    if (s.ego->id.empty()) ck.bad("ego.id", "must not be empty");
+    if (s.ego->depart && !(*s.ego->depart >= 0)) ck.bad("ego.depart", "must be >= 0");
+    if (!s.ego->depart && !s.ego->route.empty()) ck.bad("ego.route", "needs ego.depart (the ego is inserted)");
     if (s.family == Family::kSumo && s.ego->depart && s.ego->route.empty()) {
-      bad("ego.route", "is needed to insert an ego into an existing SUMO scenario");
+      ck.bad("ego.route", "is needed to insert an ego into an existing SUMO scenario");
     }
   }
 }

@@ -217,23 +217,13 @@ std::string sweep_config_hash(const SweepConfig& c) {
   return sha256_hex(bytes);
 }
 
-SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
-  const auto t0 = Clock::now();
-  if (opt.jobs < 1) throw InputError("--jobs must be at least 1");
-  const std::vector<SweepJob> all = expand_grid(c);
-  const std::vector<SweepJob> jobs = select_shard(all, opt.shard);
-  const std::string hash = sweep_config_hash(c);
+namespace {
 
-  std::error_code ec;
-  fs::create_directories(opt.out_dir, ec);
-  if (!fs::is_directory(opt.out_dir)) throw InputError(opt.out_dir + ": cannot create the output folder: " + ec.message());
-  FolderLock lock(opt.out_dir);
-  claim_out_dir(opt.out_dir, c, hash, opt.shard, jobs);
-
-  std::vector<JobState> states(jobs.size());
-  std::deque<JobState*> queue;
-  SweepRunResult result;
-  result.jobs = jobs.size();
+// One state per job of the shard; a job whose folder is complete is resumed,
+// the others are queued in id order (`queue` points into `states`).
+void prepare_jobs(const SweepConfig& c, const SweepRunOptions& opt, const std::vector<SweepJob>& jobs,
+                  std::vector<JobState>& states, std::deque<JobState*>& queue, SweepRunResult& result) {
+  states.assign(jobs.size(), JobState{});
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     JobState& s = states[i];
     s.job = &jobs[i];
@@ -244,13 +234,32 @@ SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
       s.done = s.resumed = true;
       s.status = "ok";
       ++result.resumed;
-    } else {
-      queue.push_back(&s);
     }
   }
+  for (auto& s : states) {
+    if (!s.done) queue.push_back(&s);
+  }
+}
 
+// Starts a queued job's next attempt, its command line first in its log.
+Running start_attempt(JobState* s, const ChildLimits& limits) {
+  clear_job_dir(s->dir, s->attempts > 0);
+  ++s->attempts;
+  if (std::FILE* log = std::fopen((fs::path(s->dir) / "job.log").c_str(), "a")) {
+    std::fprintf(log, "== attempt %d: %s\n", s->attempts, shell_command(s->argv).c_str());
+    std::fclose(log);
+  }
+  Running r;
+  r.state = s;
+  r.child = std::make_unique<TimedChild>(s->argv, (fs::path(s->dir) / "job.log").string(), limits);
+  return r;
+}
+
+// Runs the queue, at most opt.jobs children at a time; a retried job goes to
+// the front. SIGINT/SIGTERM end every child's group and throw.
+void run_queue(const SweepConfig& c, const SweepRunOptions& opt, std::deque<JobState*>& queue, Progress& progress,
+               SweepRunResult& result) {
   InterruptGuard signals;
-  Progress progress(opt.progress_bar, jobs.size(), result.resumed);
   std::vector<Running> running;
   const ChildLimits limits(c.job.timeout, opt.kill_grace);
   while (!queue.empty() || !running.empty()) {
@@ -267,19 +276,7 @@ SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
     while (running.size() < static_cast<std::size_t>(opt.jobs) && !queue.empty()) {
       JobState* s = queue.front();
       queue.pop_front();
-      clear_job_dir(s->dir, s->attempts > 0);
-      ++s->attempts;
-      {
-        std::FILE* log = std::fopen((fs::path(s->dir) / "job.log").c_str(), "a");
-        if (log) {
-          std::fprintf(log, "== attempt %d: %s\n", s->attempts, shell_command(s->argv).c_str());
-          std::fclose(log);
-        }
-      }
-      Running r;
-      r.state = s;
-      r.child = std::make_unique<TimedChild>(s->argv, (fs::path(s->dir) / "job.log").string(), limits);
-      running.push_back(std::move(r));
+      running.push_back(start_attempt(s, limits));
     }
     for (std::size_t i = 0; i < running.size();) {
       Running& r = running[i];
@@ -300,8 +297,11 @@ SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
     if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(25));
   }
   progress.close();
+}
 
-  // Records, summary, timing: in the order of the ids, from the job folders.
+// sweep.json and the summary: in the order of the ids, from the job folders.
+void write_sweep_records(const SweepConfig& c, const SweepRunOptions& opt, const std::string& hash,
+                         std::size_t jobs_in_sweep, const std::vector<JobState>& states, SweepRunResult& result) {
   std::vector<SweepRow> rows;
   Json records = Json::array();
   bool all_ok = true;
@@ -327,17 +327,20 @@ SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
   rec["config_file"] = fs::absolute(c.file).string();
   rec["config_hash"] = hash;
   rec["shard"] = {{"index", opt.shard.index}, {"count", opt.shard.count}};
-  rec["jobs_in_sweep"] = all.size();
+  rec["jobs_in_sweep"] = jobs_in_sweep;
   rec["provenance"] = {{"trajfuse_version", kVersion}, {"git_commit", kGitCommit}, {"build_type", kBuildType}};
   rec["fields"] = fields_to_json(c.summary);
   rec["all_ok"] = all_ok;
   rec["jobs"] = std::move(records);
   write_text_file_atomic((fs::path(opt.out_dir) / "sweep.json").string(), rec.dump(2) + "\n");
   write_sweep_summary(opt.out_dir, SweepSummaryHeader{c.name, c.command, hash, c.summary}, rows);
+}
 
+void write_sweep_timing(const SweepRunOptions& opt, double wall_seconds, const std::vector<JobState>& states,
+                        const SweepRunResult& result) {
   Json timing;
   timing["format"] = "trajfuse.timing/1";
-  timing["wall_seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  timing["wall_seconds"] = wall_seconds;
   timing["parallel_jobs"] = opt.jobs;
   timing["jobs_run"] = result.ran;
   timing["jobs_resumed"] = result.resumed;
@@ -348,6 +351,32 @@ SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
   timing["jobs"] = std::move(per_job);
   timing["host"] = hostname();
   write_text_file_atomic((fs::path(opt.out_dir) / "timing.json").string(), timing.dump(2) + "\n");
+}
+
+}  // namespace
+
+SweepRunResult run_sweep(const SweepConfig& c, const SweepRunOptions& opt) {
+  const auto t0 = Clock::now();
+  if (opt.jobs < 1) throw InputError("--jobs must be at least 1");
+  const std::vector<SweepJob> all = expand_grid(c);
+  const std::vector<SweepJob> jobs = select_shard(all, opt.shard);
+  const std::string hash = sweep_config_hash(c);
+
+  std::error_code ec;
+  fs::create_directories(opt.out_dir, ec);
+  if (!fs::is_directory(opt.out_dir)) throw InputError(opt.out_dir + ": cannot create the output folder: " + ec.message());
+  FolderLock lock(opt.out_dir);
+  claim_out_dir(opt.out_dir, c, hash, opt.shard, jobs);
+
+  SweepRunResult result;
+  result.jobs = jobs.size();
+  std::vector<JobState> states;
+  std::deque<JobState*> queue;
+  prepare_jobs(c, opt, jobs, states, queue, result);
+  Progress progress(opt.progress_bar, jobs.size(), result.resumed);
+  run_queue(c, opt, queue, progress, result);
+  write_sweep_records(c, opt, hash, all.size(), states, result);
+  write_sweep_timing(opt, std::chrono::duration<double>(Clock::now() - t0).count(), states, result);
   return result;
 }
 
