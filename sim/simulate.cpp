@@ -89,27 +89,18 @@ std::string utc_timestamp() {
   return buf;
 }
 
-SimulateSummary simulate(const SimulateRequest& req) {
-  const auto t0 = Clock::now();
+namespace {
+
+// The samples file, written as its windows are built; the sink's own time
+// (serialising, compressing, writing) is kept apart from building the windows.
+struct SamplesWritten {
+  WindowStats stats;
+  Clock::duration write_time{};
+  double write_cpu = 0.0;
+};
+
+SamplesWritten write_samples_file(const SimulateRequest& req, const RunResult& run, const fs::path& out) {
   const Scenario& s = req.scenario;
-  // Built beside the folder and moved in at the end: a failed run keeps the
-  // folder's earlier complete run (its manifest) intact.
-  StagedFolder staged(req.out_dir);
-  const fs::path out(staged.path());
-
-  RunOptions options;
-  options.seed = req.seed;
-  options.cache_dir = req.cache_dir;
-  options.log_path = (out / kSumoLog).string();
-  options.progress = req.progress;
-  RunResult run = run_scenario(s, req.config, options);
-
-  const auto t1 = Clock::now();
-  const double cpu1 = thread_cpu_seconds();
-  write_tracks_csv((out / kTracks).string(), run.tracks);
-  const auto t_tracks = Clock::now();
-  const double cpu_tracks = thread_cpu_seconds();
-
   WindowContext ctx;
   ctx.seed = req.seed;
   ctx.perception = s.perception;
@@ -122,16 +113,13 @@ SimulateSummary simulate(const SimulateRequest& req) {
   if (req.compact_samples) {
     compact.emplace(samples.stream(), [&run](const std::string& lane) { return run.lanes.shape(lane); });
   }
-  // The sink's own time (serialising, compressing, writing), apart from
-  // building the windows.
-  Clock::duration write_time{};
-  double write_cpu = 0.0;
+  SamplesWritten w;
   // ego.sample_radius: only the targets near the ego, counted as written.
   std::optional<EgoSampleFilter> near_ego;
   if (s.ego && s.ego->sample_radius) near_ego.emplace(run.tracks, s.ego->id, *s.ego->sample_radius);
   WindowStats kept;
   std::string line;  // one JSONL line, reused (predictor/sample_json.hpp)
-  WindowStats stats = build_windows(run.tracks, req.config.windows, ctx, [&](const Sample& sample) {
+  w.stats = build_windows(run.tracks, req.config.windows, ctx, [&](const Sample& sample) {
     if (near_ego) {
       if (!near_ego->keep(sample)) return;
       ++kept.samples;
@@ -144,30 +132,29 @@ SimulateSummary simulate(const SimulateRequest& req) {
     } else {
       write_sample_line(samples.stream(), sample, line);
     }
-    write_cpu += thread_cpu_seconds() - c0;
-    write_time += Clock::now() - w0;
+    w.write_cpu += thread_cpu_seconds() - c0;
+    w.write_time += Clock::now() - w0;
   });
-  if (near_ego) stats = kept;
+  if (near_ego) w.stats = kept;
   const auto w0 = Clock::now();
   const double c0 = thread_cpu_seconds();
   if (compact) compact->finish();
   samples.commit();
-  write_cpu += thread_cpu_seconds() - c0;
-  write_time += Clock::now() - w0;
-  const double cpu2 = thread_cpu_seconds();
-  const auto t2 = Clock::now();
+  w.write_cpu += thread_cpu_seconds() - c0;
+  w.write_time += Clock::now() - w0;
+  return w;
+}
 
-  SimulateSummary summary;
-  summary.tracks = run.tracks.size();
-  summary.track_points = count_points(run.tracks);
-  summary.vehicles = run.vehicles;
-  summary.windows = stats;
+// When each stage ended, by the wall clock and the thread's CPU clock.
+struct StageMarks {
+  Clock::time_point t0, t1, t_tracks, t2;
+  double cpu1 = 0.0, cpu_tracks = 0.0, cpu2 = 0.0;
+};
 
-  const Json scenario_json = scenario_to_json(s);
-  const Json config_json = sim_config_to_json(req.config);
-  const std::string config_hash =
-      sha256_hex(dump_json(Json{{"scenario", scenario_json}, {"config", config_json}}));
-
+void write_simulate_timing(const fs::path& out, const RunResult& run, const StageMarks& k, const SamplesWritten& w) {
+  const auto& [t0, t1, t_tracks, t2, cpu1, cpu_tracks, cpu2] = k;
+  const Clock::duration write_time = w.write_time;
+  const double write_cpu = w.write_cpu;
   Json timing;
   timing["format"] = kTimingFormat;
   timing["wall_seconds"] = {{"compile", run.compile_seconds},
@@ -195,6 +182,17 @@ SimulateSummary simulate(const SimulateRequest& req) {
   timing["host"] = host_name();
   timing["finished_at"] = utc_timestamp();
   write_text_file_atomic((out / kTiming).string(), timing.dump(2) + "\n");
+
+}
+
+void write_simulate_manifest(const SimulateRequest& req, const RunResult& run, const SimulateSummary& summary,
+                             const fs::path& out) {
+  const Scenario& s = req.scenario;
+  const WindowStats& stats = summary.windows;
+  const Json scenario_json = scenario_to_json(s);
+  const Json config_json = sim_config_to_json(req.config);
+  const std::string config_hash =
+      sha256_hex(dump_json(Json{{"scenario", scenario_json}, {"config", config_json}}));
 
   Json m;
   m["format"] = kSimulateFormat;
@@ -230,9 +228,46 @@ SimulateSummary simulate(const SimulateRequest& req) {
   m["ego"] = s.ego ? Json{{"id", s.ego->id}, {"seen", run.ego_seen}} : Json(nullptr);
   m["resolved"] = {{"scenario", scenario_json}, {"config", config_json}};
   write_text_file_atomic((out / kManifest).string(), m.dump(2) + "\n");
+}
+
+}  // namespace
+
+SimulateSummary simulate(const SimulateRequest& req) {
+  StageMarks k;
+  k.t0 = Clock::now();
+  const Scenario& s = req.scenario;
+  // Built beside the folder and moved in at the end: a failed run keeps the
+  // folder's earlier complete run (its manifest) intact.
+  StagedFolder staged(req.out_dir);
+  const fs::path out(staged.path());
+
+  RunOptions options;
+  options.seed = req.seed;
+  options.cache_dir = req.cache_dir;
+  options.log_path = (out / kSumoLog).string();
+  options.progress = req.progress;
+  RunResult run = run_scenario(s, req.config, options);
+
+  k.t1 = Clock::now();
+  k.cpu1 = thread_cpu_seconds();
+  write_tracks_csv((out / kTracks).string(), run.tracks);
+  k.t_tracks = Clock::now();
+  k.cpu_tracks = thread_cpu_seconds();
+  const SamplesWritten written = write_samples_file(req, run, out);
+  k.cpu2 = thread_cpu_seconds();
+  k.t2 = Clock::now();
+
+  SimulateSummary summary;
+  summary.tracks = run.tracks.size();
+  summary.track_points = count_points(run.tracks);
+  summary.vehicles = run.vehicles;
+  summary.windows = written.stats;
+
+  write_simulate_timing(out, run, k, written);
+  write_simulate_manifest(req, run, summary, out);
   staged.commit({kTracks, kSamples, kCompactSamples, kTiming, kSumoLog}, kManifest);
 
-  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - k.t0).count();
   return summary;
 }
 
