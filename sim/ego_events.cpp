@@ -21,8 +21,6 @@ using libsumo::Vehicle;
 
 // SUMO's default lane-change mode (1621), restored when an intruder is released.
 constexpr int kLaneChangeModeDefault = 0b011001010101;
-// No lane changes of its own while the script drives the intruder.
-constexpr int kLaneChangeModeNone = 0;
 // Give up on an intruder that never reached its cut-in gap.
 constexpr std::int64_t kApproachTimeoutMs = 30000;
 // m beyond the cut-in gap the ego's lane must be free for a free_approach cut-in.
@@ -78,12 +76,6 @@ int runner_speed_mode(const EgoEvent& ev) {
 // runner asked for 6 m/s^2 gained 2.6): raise this vehicle's own limit.
 void lift_accel_limit(const std::string& id, double accel) {
   if (accel > Vehicle::getAccel(id)) Vehicle::setAccel(id, accel);
-}
-
-std::string number(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
 }
 
 }  // namespace
@@ -215,7 +207,8 @@ void EgoEventEngine::step_cut_in(const SumoSession& session, State& e, std::int6
         libsumo::Route::add(e.id + "_route", rest);
         const double pos = std::max(0.0, Vehicle::getLanePosition(ego_) - ev.behind);
         const double v = Vehicle::getSpeed(ego_) + ev.speed_delta;
-        Vehicle::add(e.id, e.id + "_route", type_, "now", std::to_string(from), number(pos), number(std::max(0.0, v)));
+        Vehicle::add(e.id, e.id + "_route", type_, "now", std::to_string(from), sumo_number(pos),
+                     sumo_number(std::max(0.0, v)));
         e.target_lane = index;
         e.phase = Phase::inserted;
         e.phase_ms = t_ms;
@@ -317,7 +310,7 @@ void EgoEventEngine::step_runner(const SumoSession& session, State& e, std::int6
         const double travel = v0 * t_acc + 0.5 * ev.runner_accel * t_acc * t_acc + v * (arrive - t_acc);
         const double pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
         libsumo::Route::add(e.id + "_route", ev.route);
-        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", number(pos), number(v0));
+        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", sumo_number(pos), sumo_number(v0));
         e.speed = v;
         e.start_speed = v0;
         e.phase = Phase::inserted;
@@ -385,7 +378,7 @@ void EgoEventEngine::step_pull_out(const SumoSession& session, State& e, std::in
         const int at = Vehicle::getRouteIndex(ego_);
         const std::vector<std::string> rest(route.begin() + std::max(at, 0), route.end());
         libsumo::Route::add(e.id + "_route", rest);
-        Vehicle::add(e.id, e.id + "_route", type_, "now", std::to_string(from), number(pos), "0");
+        Vehicle::add(e.id, e.id + "_route", type_, "now", std::to_string(from), sumo_number(pos), "0");
         e.target_lane = index;
         e.speed = libsumo::Lane::getMaxSpeed(from_lane);  // the speed it accelerates to
         e.phase = Phase::inserted;

@@ -31,17 +31,9 @@ constexpr std::int64_t kMergeChangeHoldMs = 5000;
 // b) = 100 m at 30 m/s and the car's 4.5 m/s^2; measured with 60 m: a
 // merger at 30 m/s braked to 17 m/s before its change, seed 7).
 constexpr double kMergeLaneEndRoom = 130.0;
-// No lane changes of its own while the script drives the merger (cf. ego_events.cpp).
-constexpr int kMergerLaneChangeModeNone = 0;
 // Speed mode of a merger: safe speed and max deceleration kept, its type's
 // acceleration limit lifted (kSpeedModeNoAccelLimit), as for pull_out.
 constexpr int kMergerSpeedMode = kSpeedModeNoAccelLimit;
-
-std::string fixed3(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
 
 // The ego's time to the end of its lane, or < 0 where it is not a fair guess
 // (on a junction, or slower than half its lane's speed).
@@ -90,7 +82,7 @@ void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std:
         const double travel = v0 * t_dec - 0.5 * kTurnApproachDecel * t_dec * t_dec + ev.turn_speed * (arrive - t_dec);
         const double pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
         libsumo::Route::add(e.id + "_route", ev.route);
-        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", fixed3(pos), fixed3(std::max(0.0, v0)));
+        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", sumo_number(pos), sumo_number(std::max(0.0, v0)));
         e.speed = ev.turn_speed;
         e.start_speed = std::max(ev.turn_speed, v0);
         e.phase = Phase::inserted;
@@ -104,7 +96,7 @@ void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std:
         if (e.phase_ms < 0) {
           e.phase_ms = t_ms;
           Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay);
-          Vehicle::setLaneChangeMode(e.id, kMergerLaneChangeModeNone);
+          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
         }
         // Released once it is on the edge it turned into (past the ego's lane), or after the hold.
         const bool turned = Vehicle::getRoadID(e.id) == ev.route[1];
@@ -155,7 +147,7 @@ void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::
         const double travel = v0 * t_acc + 0.5 * ev.merge_accel * t_acc * t_acc + ev.merge_speed * (arrive - t_acc);
         const double pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
         libsumo::Route::add(e.id + "_route", ev.route);
-        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", fixed3(pos), fixed3(v0));
+        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", sumo_number(pos), sumo_number(v0));
         e.speed = libsumo::Lane::getMaxSpeed(ev.route[1] + "_1");  // the main road's limit
         e.start_speed = v0;
         e.target_lane = 1;
@@ -169,7 +161,7 @@ void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::
       case Phase::approaching: {
         if (e.phase_ms < 0) {  // departed: the acceleration is timed from now
           e.phase_ms = t_ms;
-          Vehicle::setLaneChangeMode(e.id, kMergerLaneChangeModeNone);
+          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
           Vehicle::setSpeedMode(e.id, kMergerSpeedMode);
           if (ev.merge_accel > Vehicle::getAccel(e.id)) Vehicle::setAccel(e.id, ev.merge_accel);
         }

@@ -6,6 +6,7 @@
 // vehicle-hour), pick their vehicle and magnitudes with the scenario seed,
 // and hand control back to SUMO when they end.
 #include <cstdint>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <unordered_set>
@@ -26,6 +27,16 @@ inline constexpr int kSpeedModeIgnoreRightOfWay = 39;
 // Lane-change mode with bits 8-9 = 1: a TraCI lane change avoids immediate
 // collisions but ignores the safe gaps of others (the cut-in).
 inline constexpr int kLaneChangeModeCutIn = 0b010101010101;
+// No lane changes of its own while a script drives the vehicle.
+inline constexpr int kLaneChangeModeNone = 0;
+
+// libsumo's Vehicle::add takes the depart position and speed as text: mm and
+// mm/s are finer than any script needs, and the text stays short.
+inline std::string sumo_number(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
 // Vehicle::getNeighbors modes (bit 0: 0 = left, 1 = right; bit 1: 0 = followers).
 inline constexpr int kNeighborsLeftFollowers = 0;
 inline constexpr int kNeighborsRightFollowers = 1;
