@@ -7,10 +7,14 @@
 #include <iostream>
 
 #include "apps/command.hpp"
+#include "apps/self_executable.hpp"
+#include "common/process.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/version.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_cli(int argc, char** argv) {
   using namespace trajfuse;
   CLI::App app{"trajfuse: EKF multi-mode candidates fused with any trajectory predictor"};
   app.set_version_flag("--version", std::string("trajfuse ") + kVersion + " (" + kGitCommit + ")");
@@ -63,4 +67,18 @@ int main(int argc, char** argv) {
     }
   }
   return static_cast<int>(ExitCode::kBadInput);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Child runs of this same binary (sweep jobs, study runs, oracle
+  // iterations) are forks that call run_cli, not new processes that load
+  // libsumo's 223 libraries again (common/process.hpp).
+  try {
+    trajfuse::sim::set_in_process_entry(trajfuse::cli::self_executable(), &run_cli);
+  } catch (const std::exception&) {
+    // Without /proc/self/exe every child is exec'd, as it always was.
+  }
+  return run_cli(argc, argv);
 }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/hash.hpp"
+#include "common/process.hpp"
 #include "formats/csv.hpp"
 #include "eval/warnings.hpp"
 #include "predictor/errors.hpp"
@@ -288,6 +289,8 @@ void write_run_timing(const RunFolder& folder, const FinishedRun& run) {
                                             {"p99", percentile(c, 0.99)},
                                             {"max", *std::max_element(c.begin(), c.end())}};
   timing["simulated_seconds"] = run.end_s - run.begin_s;
+  // A run forked from its study (common/process.hpp) skips loading trajfuse: cheaper, same outputs.
+  timing["process"] = is_forked_child() ? "forked" : "exec";
   write_text_file_atomic(folder.path("timing.json"), timing.dump(2) + "\n");
 
 }

@@ -55,6 +55,12 @@ InterruptGuard::~InterruptGuard() {
 
 bool interrupted() { return g_interrupted != 0; }
 
+void forget_interrupt_guards() {
+  // The parent had one thread when it forked, so the mutex is free here.
+  g_guard_depth = 0;
+  g_interrupted = 0;
+}
+
 TimedChild::TimedChild(const std::vector<std::string>& argv, const std::string& log, const ChildLimits& limits)
     : child_(std::make_unique<ChildProcess>(argv, log)), limits_(limits), start_(Clock::now()) {}
 

@@ -43,6 +43,9 @@ class InterruptGuard {
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 };
 bool interrupted();
+// In a child forked from this process (common/process.hpp): no guard is
+// active there and no interrupt has been seen, whatever the parent's state.
+void forget_interrupt_guards();
 
 // A ChildProcess with a deadline: `timeout` s after the start its group gets
 // SIGTERM, `kill_grace` s later SIGKILL. Never blocks; the caller polls (the

@@ -1,5 +1,6 @@
 #include "common/process.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -7,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <deque>
@@ -15,6 +17,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/child_runner.hpp"
 #include "predictor/errors.hpp"
 
 namespace trajfuse::sim {
@@ -48,7 +51,89 @@ std::string resolve_program(const std::string& name) {
                        (sumo_tool ? " (it comes with the Debian package sumo)" : ""));
 }
 
+struct InProcessTarget {
+  std::string self;
+  InProcessEntry entry = nullptr;
+};
+InProcessTarget& in_process_target() {
+  static InProcessTarget target;
+  return target;
+}
+std::atomic<int> g_fork_blocks{0};
+bool g_forked_child = false;
+
+// The threads of this process (-1 when /proc cannot tell).
+int thread_count() {
+  DIR* dir = ::opendir("/proc/self/task");
+  if (!dir) return -1;
+  int n = 0;
+  while (const dirent* e = ::readdir(dir)) n += e->d_name[0] != '.';
+  ::closedir(dir);
+  return n;
+}
+
+bool fork_and_call(const std::string& program) {
+  const InProcessTarget& t = in_process_target();
+  if (!t.entry || program != t.self || g_fork_blocks.load() > 0) return false;
+  const char* force_exec = std::getenv("TRAJFUSE_CHILD_EXEC");
+  if (force_exec && std::string(force_exec) == "1") return false;
+  return thread_count() == 1;
+}
+
+// In the forked child, what exec would have done: caught signals back to
+// their default action (the parent's InterruptGuard handlers included, and its
+// nesting forgotten), close-on-exec descriptors (other children's logs, the
+// parent's files) closed. The parent had one thread, so this child is a whole
+// process: allocating here is safe.
+void become_fresh_child() {
+  for (int sig = 1; sig < NSIG; ++sig) {
+    struct sigaction sa {};
+    if (::sigaction(sig, nullptr, &sa) != 0) continue;
+    const bool caught = (sa.sa_flags & SA_SIGINFO) != 0 || (sa.sa_handler != SIG_DFL && sa.sa_handler != SIG_IGN);
+    if (caught) ::signal(sig, SIG_DFL);
+  }
+  forget_interrupt_guards();
+  g_forked_child = true;
+  std::vector<int> cloexec;
+  if (DIR* dir = ::opendir("/proc/self/fd")) {
+    while (const dirent* e = ::readdir(dir)) {
+      const int fd = std::atoi(e->d_name);
+      if (fd <= STDERR_FILENO || fd == ::dirfd(dir)) continue;
+      const int flags = ::fcntl(fd, F_GETFD);
+      if (flags >= 0 && (flags & FD_CLOEXEC)) cloexec.push_back(fd);
+    }
+    ::closedir(dir);
+  }
+  for (const int fd : cloexec) ::close(fd);
+}
+
+[[noreturn]] void call_entry(std::vector<char*>& args) {
+  int code = static_cast<int>(ExitCode::kRuntime);
+  try {
+    code = in_process_target().entry(static_cast<int>(args.size()) - 1, args.data());
+  } catch (...) {
+    // main's own handlers catch every std::exception; anything else is ours.
+    const char msg[] = "trajfuse: internal error: an exception escaped the command\n";
+    [[maybe_unused]] const auto w = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  // _exit, not exit: the parent's atexit handlers and static objects were
+  // copied into this child and are not its to run (a parent's staging folder).
+  ::_exit(code & 0xff);
+}
+
 }  // namespace
+
+void set_in_process_entry(const std::string& self_path, InProcessEntry entry) {
+  in_process_target() = InProcessTarget{self_path, entry};
+}
+
+bool is_forked_child() { return g_forked_child; }
+
+InProcessForkBlock::InProcessForkBlock() { ++g_fork_blocks; }
+InProcessForkBlock::~InProcessForkBlock() { --g_fork_blocks; }
 
 std::string last_error_line(const std::string& path) {
   std::ifstream in(path);
@@ -108,6 +193,13 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
   // a log that cannot be written is the parent's error, not a silent child.
   const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (log < 0) throw RuntimeFailure(log_path + ": cannot open the log of '" + argv[0] + "': " + std::strerror(errno));
+  const bool in_process = fork_and_call(program);
+  if (in_process) {
+    // Buffered output not yet written would be written again by the child.
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+  }
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -122,7 +214,14 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
     const int null_in = ::open("/dev/null", O_RDONLY);
     ::dup2(log, STDOUT_FILENO);
     ::dup2(log, STDERR_FILENO);
-    if (null_in >= 0) ::dup2(null_in, STDIN_FILENO);
+    if (null_in >= 0) {
+      ::dup2(null_in, STDIN_FILENO);
+      ::close(null_in);
+    }
+    if (in_process) {
+      become_fresh_child();
+      call_entry(args);
+    }
     ::execv(program.c_str(), args.data());
     const char msg[] = "cannot execute the program\n";
     [[maybe_unused]] const auto w = ::write(STDERR_FILENO, msg, sizeof msg - 1);
@@ -131,6 +230,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
   ::close(log);
   ::setpgid(pid, pid);  // also here, so kill_group() works before the child ran
   pid_ = pid;
+  in_process_ = in_process;
 }
 
 ChildProcess::~ChildProcess() {

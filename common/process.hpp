@@ -25,6 +25,35 @@ class ScopedOutputCapture {
   int saved_err_ = -1;
 };
 
+// Children that run this very program (sweep jobs, closed-loop study runs,
+// `trajfuse run` steps, oracle iterations) need not exec it again: the child
+// can be a fork of this process that calls `entry` with its argv, the shared
+// libraries already loaded. libsumo pulls in 223 of them, and loading them is
+// 0.15 s of a 0.22 s closed-loop run (docs/validation.md, "Child processes").
+// main() registers the entry; ChildProcess then forks-and-calls when argv[0]
+// is `self_path`, this process has a single thread (a fork copies only the
+// calling thread, so another one's locks would stay held in the child), no
+// InProcessForkBlock lives, and TRAJFUSE_CHILD_EXEC is not "1". Otherwise,
+// and for every other program, it execs as before. Outputs are the same
+// either way (tests/common/test_child_runner.cpp, test_sweep_cli.cpp).
+using InProcessEntry = int (*)(int argc, char** argv);
+void set_in_process_entry(const std::string& self_path, InProcessEntry entry);
+
+// True in a child that ChildProcess forked and called (run timings say how
+// their process started: timing.json "process").
+bool is_forked_child();
+
+// While one lives, children are exec'd, never forked-and-called: held by
+// state that must not be copied into a child, an open libsumo simulation
+// (sim/session.cpp: libsumo keeps one simulation per process).
+class InProcessForkBlock {
+ public:
+  InProcessForkBlock();
+  ~InProcessForkBlock();
+  InProcessForkBlock(const InProcessForkBlock&) = delete;
+  InProcessForkBlock& operator=(const InProcessForkBlock&) = delete;
+};
+
 // A child in a process group of its own, stdout and stderr sent to a log file,
 // stdin from /dev/null, for callers that run several at once and poll them (the
 // runner of common/child_runner.hpp). It is killed when the parent dies (PR_SET_PDEATHSIG), so a
@@ -47,11 +76,14 @@ class ChildProcess {
   // The exit status, or 128 + the signal that ended it.
   int exit_code() const { return exit_code_; }
   int pid() const { return pid_; }
+  // True when the child is a fork of this process calling the registered entry (see above).
+  bool in_process() const { return in_process_; }
 
  private:
   int pid_ = -1;
   int exit_code_ = -1;
   bool ended_ = false;
+  bool in_process_ = false;
 };
 
 // The last `count` non-empty lines of a file, joined by newlines ("" when unreadable).

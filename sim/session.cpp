@@ -53,6 +53,7 @@ SumoSession::SumoSession(std::string scenario, std::uint64_t seed, const std::ve
     throw InputError("scenario '" + scenario_ + "': SUMO could not load it: " + why);
   }
   open_ = true;
+  fork_block_.emplace();
   time_ms_ = current_ms();
   step_length_ = libsumo::Simulation::getDeltaT();
 }
@@ -69,6 +70,7 @@ void SumoSession::close() {
   if (!open_) return;
   open_ = false;
   g_session_open = false;
+  fork_block_.reset();
   // Closing prints SUMO's end-of-run report and router statistics straight
   // to stdout ("DijkstraRouter answered ..."), which `--quiet` and callers
   // reading our stdout must not see. (They do not show up in the log

@@ -6,10 +6,12 @@
 // RuntimeFailure naming the scenario, the vehicle and the simulation time.
 #include <cstdint>
 #include <exception>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "common/process.hpp"
 #include "predictor/errors.hpp"
 
 namespace trajfuse::sim {
@@ -64,6 +66,8 @@ class SumoSession {
   std::int64_t time_ms_ = 0;
   double step_length_ = 0.0;
   bool open_ = false;
+  // While the simulation is open, children are exec'd: a fork would copy it.
+  std::optional<InProcessForkBlock> fork_block_;
 };
 
 }  // namespace trajfuse::sim

@@ -1,10 +1,10 @@
 #include "studies/closed_loop_study.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <filesystem>
-#include <mutex>
+#include <fstream>
+#include <memory>
 #include <set>
 #include <thread>
 
@@ -226,58 +226,83 @@ namespace {
 
 // Runs plan.runs[todo[k]] as child processes, request.jobs at a time; the
 // seconds each took go to `seconds`, and what failed (with the command that
-// reruns it) to the returned list, both indexed like plan.runs.
+// reruns it) to the returned list, both indexed like plan.runs. One thread
+// starts and polls them all (as the sweep runner does): a process with a
+// single thread forks its runs instead of loading trajfuse again for each
+// (common/process.hpp), which is most of a short run's cost.
 std::vector<std::string> run_pending(const StudyRequest& request, const StudyPlan& plan,
                                      const std::vector<std::size_t>& todo, std::vector<double>& seconds) {
-  // N workers take the next run; each run is a child process writing its own folder.
-  InterruptGuard signals;  // one for all workers: each run_child sees the same interrupt
+  InterruptGuard signals;  // an interrupt ends the running children and starts no new one
+  struct Active {
+    std::size_t index;  // into plan.runs
+    ChildRun child;
+    std::unique_ptr<TimedChild> process;
+  };
   std::vector<std::string> failure(plan.runs.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex mu;
+  std::vector<Active> active;
+  std::size_t next = 0;
   std::size_t done = 0;
-  auto worker = [&] {
-    // An interrupt ends the running children (run_child) and starts no new one.
-    for (std::size_t k = next++; k < todo.size() && !interrupted(); k = next++) {
-      const PlannedRun& run = plan.runs[todo[k]];
-      const ChildRun child{.name = "run " + run_label(run.key),
-                           .argv = run.argv,
-                           .log = run.log,
-                           .limits = ChildLimits(request.run_timeout)};
-      std::string why;
-      ChildOutcome outcome;
+  const std::size_t jobs = static_cast<std::size_t>(std::max(1, request.jobs));
+  auto ended = [&](std::size_t index, const std::string& why, double s) {
+    seconds[index] = s;
+    failure[index] = why;
+    ++done;
+    if (request.progress) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " (%.1f s)", s);
+      request.progress("[" + std::to_string(done) + "/" + std::to_string(todo.size()) + "] " +
+                       run_label(plan.runs[index].key) + (why.empty() ? " finished" : " FAILED") + buf);
+    }
+  };
+  while (!active.empty() || (next < todo.size() && !interrupted())) {
+    while (active.size() < jobs && next < todo.size() && !interrupted()) {
+      const std::size_t index = todo[next++];
+      const PlannedRun& run = plan.runs[index];
+      ChildRun child{.name = "run " + run_label(run.key),
+                     .argv = run.argv,
+                     .log = run.log,
+                     .limits = ChildLimits(request.run_timeout)};
       try {
         std::error_code e;
         fs::remove_all(run.dir, e);  // half-written: redo from scratch
         fs::create_directories(fs::path(run.dir).parent_path(), e);
-        outcome = run_child(child);
-        if (!outcome.ok()) {
-          why = child_failure(child, outcome);
-        } else if (!run_is_complete(run.dir, run.key)) {
-          why = child.name + " failed (exit 0 but no complete manifest.json); log " + run.log + "; rerun: " +
-                shell_command(run.argv);
-        }
+        std::ofstream(run.log, std::ios::trunc);  // this run's log only
+        auto process = std::make_unique<TimedChild>(child.argv, child.log, child.limits);
+        active.push_back(Active{index, std::move(child), std::move(process)});
       } catch (const std::exception& e) {
-        // An interrupt's line is complete; a child that could not start is named here.
-        why = interrupted() ? std::string(e.what())
-                            : child.name + " failed (" + e.what() + "); log " + run.log + "; rerun: " +
-                                  shell_command(run.argv);
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      seconds[todo[k]] = outcome.seconds;
-      ++done;
-      failure[todo[k]] = why;
-      if (request.progress) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, " (%.1f s)", outcome.seconds);
-        request.progress("[" + std::to_string(done) + "/" + std::to_string(todo.size()) + "] " + run_label(run.key) +
-                         (why.empty() ? " finished" : " FAILED") + buf);
+        ended(index, child.name + " failed (" + e.what() + "); log " + run.log + "; rerun: " + shell_command(run.argv),
+              0.0);
       }
     }
-  };
-  const std::size_t n_workers = std::min<std::size_t>(static_cast<std::size_t>(request.jobs), todo.size());
-  std::vector<std::thread> pool;
-  for (std::size_t w = 0; w < n_workers; ++w) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    if (interrupted()) {
+      for (auto& a : active) a.process->terminate();
+    }
+    for (auto it = active.begin(); it != active.end();) {
+      if (!it->process->poll()) {
+        ++it;
+        continue;
+      }
+      const PlannedRun& run = plan.runs[it->index];
+      ChildOutcome outcome;
+      outcome.exit_code = it->process->exit_code();
+      outcome.timed_out = it->process->timed_out();
+      outcome.attempts = 1;
+      outcome.seconds = it->process->seconds();
+      std::string why;
+      if (interrupted()) {
+        why = it->child.name + " interrupted (SIGINT/SIGTERM; its process group was killed)";
+      } else if (!outcome.ok()) {
+        why = child_failure(it->child, outcome);
+      } else if (!run_is_complete(run.dir, run.key)) {
+        why = it->child.name + " failed (exit 0 but no complete manifest.json); log " + run.log + "; rerun: " +
+              shell_command(run.argv);
+      }
+      ended(it->index, why, outcome.seconds);
+      it = active.erase(it);
+    }
+    // Runs take a tenth of a second and more: a few ms between polls costs nothing.
+    if (!active.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   if (interrupted()) {
     throw RuntimeFailure("interrupted (SIGINT/SIGTERM): the running runs were killed, " + std::to_string(done) +
                          " ended in this call; the finished ones are kept: rerun the same command to resume");
