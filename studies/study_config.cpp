@@ -45,6 +45,7 @@ void declare_study(ConfigKeys& k, StudyConfig& c, std::string& format, std::vect
       .add("closed_loop.predictors", c.closed_loop.predictors)
       .add("closed_loop.config", c.closed_loop.config);
   declare_study_transfer(k, c.transfer);
+  declare_study_ablation(k, c.ablation);
   k.add("quick.duration", c.quick.duration, {positive()})
       .add("quick.baseline_epochs", c.quick.baseline_epochs, {at_least(1)})
       .add("quick.fusion_epochs", c.quick.fusion_epochs, {at_least(1)})
@@ -111,6 +112,7 @@ void StudyConfig::validate(const std::string& where) const {
     }
   }
   validate_study_transfer(transfer, where);
+  validate_study_ablation(ablation, where);
   if (!(quick.duration > 0)) bad("quick.duration", "must be positive");
   if (quick.baseline_epochs < 1) bad("quick.baseline_epochs", "must be at least 1");
   if (quick.fusion_epochs < 1) bad("quick.fusion_epochs", "must be at least 1");
@@ -175,6 +177,7 @@ std::string study_config_json(const StudyConfig& c) {
                       {"config", c.closed_loop.config}};
   // Only when on: a config without the section keeps the hash (plan.json) it always had.
   if (c.transfer.enabled) j["transfer"] = study_transfer_json(c.transfer);
+  if (c.ablation.enabled) j["ablation"] = study_ablation_json(c.ablation);  // the same: hash kept when off
   j["quick"] = {{"duration", c.quick.duration},
                 {"baseline_epochs", c.quick.baseline_epochs},
                 {"fusion_epochs", c.quick.fusion_epochs},

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "studies/ablation_config.hpp"
 #include "studies/transfer_config.hpp"
 
 namespace YAML {
@@ -63,6 +64,7 @@ struct StudyConfig {
   std::string eval_config = "eval.yaml";
   StudyClosedLoop closed_loop;
   StudyTransfer transfer;  // paper Table 2 (studies/transfer_config.hpp); off unless the config has it
+  StudyAblation ablation;  // variant x regime table (studies/ablation_config.hpp); off unless the config has it
   StudyQuick quick;
 
   // Where it was read from ("" = built-in defaults, paths then relative to

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "eval/eval_config.hpp"
 #include "predictor/checkpoint_io.hpp"
@@ -13,6 +14,7 @@
 #include "predictor/version.hpp"
 #include "common/child_runner.hpp"
 #include "common/shell_quote.hpp"
+#include "studies/ablation_steps.hpp"
 #include "studies/study_report.hpp"
 #include "studies/sweep_grid.hpp"
 #include "studies/sweep_runner.hpp"
@@ -206,57 +208,49 @@ std::vector<StudyStep> study_steps(const StudyConfig& c, const std::string& out_
                      {join(cl, "manifest.json")}});
   }
   append_transfer_steps(c, out_dir, steps);  // paper Table 2, when the config has a transfer section
+  append_ablation_steps(c, out_dir, steps);  // the variant x regime table, when the config has an ablation section
   for (auto& step : steps) step.timeout = c.step_timeout;
   return steps;
 }
 
-void run_study(const StudyConfig& config_in, const StudyOptions& opt) {
-  const StudyConfig c = opt.quick ? config_in.quick_variant() : config_in;
-  c.validate(c.file.empty() ? "run config" : c.file);
-  if (c.transfer.enabled) {
-    // Before anything runs: a K-mode row needs its k among the evaluation's top_k.
-    check_transfer_top_k(c.transfer, load_eval_config(c.resolve(c.eval_config)).top_k, c.resolve(c.eval_config));
-  }
-  const fs::path out(opt.out_dir);
-  if (fs::exists(join(out, "manifest.json"))) {
-    check_plan(c, out, opt.quick);
-    if (opt.log) *opt.log << "trajfuse run: " << out.string() << " is complete (manifest.json); nothing to do\n";
-    return;
-  }
-  fs::create_directories(out);
-  check_plan(c, out, opt.quick);
-  for (const char* d : {"data", "models", "predictions", "evaluation", "logs"}) fs::create_directories(out / d);
-  if (c.transfer.enabled) fs::create_directories(out / "transfer");
-  nlohmann::ordered_json timing;
-  timing["format"] = "trajfuse.timing/1";
-  const auto t0 = std::chrono::steady_clock::now();
-  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  };
+namespace {
 
-  // 1. Simulations (the sweep runner resumes finished ones by their manifest).
-  const SweepConfig sweep = simulation_sweep(c);
-  const std::string sim_out = join(out, "sim");
+// The noisy families of the ablation section, simulated on the evaluation
+// seeds only (they are scored, never trained on), into <run>/ablation/sim.
+SweepConfig noisy_sweep(const StudyConfig& c) {
+  StudyConfig n = c;
+  n.families = c.ablation.noisy_families;
+  SweepConfig s = simulation_sweep(n);
+  s.name = "run-noisy-simulations";
+  s.seeds = c.seeds.eval;
+  return s;
+}
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// One sweep of simulations (the sweep runner resumes finished ones by their manifest).
+void simulate(const SweepConfig& sweep, const std::string& sim_out, const StudyConfig& c, const StudyOptions& opt) {
   if (opt.log) {
-    *opt.log << "trajfuse run: simulating " << c.families.size() << " families x "
-             << sweep.seeds.size() << " seeds, " << c.duration << " s each, " << c.jobs << " at once\n";
+    *opt.log << "trajfuse run: simulating " << sweep.scenarios.size() << " families x " << sweep.seeds.size()
+             << " seeds, " << c.duration << " s each, " << c.jobs << " at once\n";
   }
   SweepRunOptions sr;
   sr.out_dir = sim_out;
   sr.jobs = c.jobs;
   sr.executable = opt.executable;
   sr.progress_bar = opt.progress_bar;
-  auto t = std::chrono::steady_clock::now();
   const SweepRunResult sims = run_sweep(sweep, sr);
   if (!sims.failures.empty()) {
     throw RuntimeFailure("simulation " + sims.failures.front() + (sims.failures.size() > 1
                              ? " (and " + std::to_string(sims.failures.size() - 1) + " more)" : ""));
   }
-  timing["simulate_s"] = seconds_since(t);
+}
 
-  // 2. Splits by seed.
-  t = std::chrono::steady_clock::now();
+// data/: the splits by seed, and train + held-out in one file; ablation/: the noisy evaluation samples.
+void write_splits(const StudyConfig& c, const fs::path& out, const SweepConfig& sweep, const SweepConfig* noisy) {
   const fs::path data = out / "data";
+  const std::string sim_out = join(out, "sim");
   const std::pair<const char*, const std::vector<std::int64_t>*> splits[] = {
       {"train.jsonl", &c.seeds.train}, {"heldout.jsonl", &c.seeds.heldout}, {"eval.jsonl", &c.seeds.eval}};
   for (const auto& [name, seeds] : splits) {
@@ -271,6 +265,70 @@ void run_study(const StudyConfig& config_in, const StudyOptions& opt) {
     }
     w.commit();
   }
+  const std::string noisy_samples = ablation_noisy_samples(out.string());
+  if (noisy && !fs::exists(noisy_samples)) {
+    StudyConfig n = c;
+    n.families = c.ablation.noisy_families;
+    write_split(*noisy, n, join(ablation_dir(out.string()), "sim"), c.seeds.eval, noisy_samples);
+  }
+}
+
+void write_manifest(const StudyConfig& c, const fs::path& out, const StudyOptions& opt, const StudyReport& report,
+                    const std::vector<std::string>& commands) {
+  nlohmann::ordered_json m;
+  m["format"] = kStudyManifestFormat;
+  m["provenance"] = {{"trajfuse_version", kVersion}, {"git_commit", kGitCommit}, {"build_type", kBuildType},
+                     {"config_hash", "fnv1a64:" + fnv1a64_hex(study_config_json(c))}};
+  m["config"] = nlohmann::ordered_json::parse(study_config_json(c));
+  m["quick"] = opt.quick;
+  m["seeds"] = {{"train", c.seeds.train}, {"heldout", c.seeds.heldout}, {"eval", c.seeds.eval},
+                {"closed_loop", {{"from", c.closed_loop.seed_from}, {"to", c.closed_loop.seed_to}}}};
+  m["samples"] = report.samples;
+  m["commands"] = commands;
+  m["files"] = {"report.md", "report.html", "study_metrics.json", "data/", "models/", "predictions/",
+                "evaluation/", "sim/"};
+  if (c.closed_loop.enabled) m["files"].push_back("closed_loop/");
+  if (c.transfer.enabled) m["files"].push_back("transfer/");
+  if (c.ablation.enabled) m["files"].push_back("ablation/");
+  write_text_file_atomic(join(out, "manifest.json"), dump_json(m) + "\n");
+}
+
+}  // namespace
+
+void run_study(const StudyConfig& config_in, const StudyOptions& opt) {
+  const StudyConfig c = opt.quick ? config_in.quick_variant() : config_in;
+  c.validate(c.file.empty() ? "run config" : c.file);
+  if (c.transfer.enabled) {
+    // Before anything runs: a K-mode row needs its k among the evaluation's top_k.
+    check_transfer_top_k(c.transfer, load_eval_config(c.resolve(c.eval_config)).top_k, c.resolve(c.eval_config));
+  }
+  check_ablation_variants(c);  // before anything runs: a bad variant file is exit 2 naming file and key
+  const fs::path out(opt.out_dir);
+  if (fs::exists(join(out, "manifest.json"))) {
+    check_plan(c, out, opt.quick);
+    if (opt.log) *opt.log << "trajfuse run: " << out.string() << " is complete (manifest.json); nothing to do\n";
+    return;
+  }
+  // Both sweeps resolved before anything runs: a missing scenario file is exit 2 now, not after an hour.
+  const SweepConfig sweep = simulation_sweep(c);
+  std::optional<SweepConfig> noisy;
+  if (c.ablation.enabled && !c.ablation.noisy_families.empty()) noisy = noisy_sweep(c);
+  fs::create_directories(out);
+  check_plan(c, out, opt.quick);
+  for (const char* d : {"data", "models", "predictions", "evaluation", "logs"}) fs::create_directories(out / d);
+  if (c.transfer.enabled) fs::create_directories(out / "transfer");
+  if (c.ablation.enabled) fs::create_directories(ablation_dir(out.string()));
+  nlohmann::ordered_json timing;
+  timing["format"] = "trajfuse.timing/1";
+  const auto t0 = Clock::now();
+
+  // 1. Simulations; 2. splits by seed.
+  auto t = Clock::now();
+  simulate(sweep, join(out, "sim"), c, opt);
+  if (noisy) simulate(*noisy, join(ablation_dir(out.string()), "sim"), c, opt);
+  timing["simulate_s"] = seconds_since(t);
+  t = Clock::now();
+  write_splits(c, out, sweep, noisy ? &*noisy : nullptr);
   timing["split_s"] = seconds_since(t);
 
   // 3. The trained pipeline, one command at a time.
@@ -292,29 +350,14 @@ void run_study(const StudyConfig& config_in, const StudyOptions& opt) {
   timing["steps_s"] = step_times;
 
   // 4. Report, metrics, manifest (last).
-  t = std::chrono::steady_clock::now();
+  t = Clock::now();
   std::vector<std::string> commands;
   for (const auto& step : study_steps(c, out.string())) commands.push_back(command_line("trajfuse", step.args));
   const StudyReport report = write_study_report(c, out.string(), sweep, commands);
   timing["report_s"] = seconds_since(t);
   timing["total_s"] = seconds_since(t0);
   write_text_file_atomic(join(out, "timing.json"), timing.dump(2) + "\n");
-
-  nlohmann::ordered_json m;
-  m["format"] = kStudyManifestFormat;
-  m["provenance"] = {{"trajfuse_version", kVersion}, {"git_commit", kGitCommit}, {"build_type", kBuildType},
-                     {"config_hash", "fnv1a64:" + fnv1a64_hex(study_config_json(c))}};
-  m["config"] = nlohmann::ordered_json::parse(study_config_json(c));
-  m["quick"] = opt.quick;
-  m["seeds"] = {{"train", c.seeds.train}, {"heldout", c.seeds.heldout}, {"eval", c.seeds.eval},
-                {"closed_loop", {{"from", c.closed_loop.seed_from}, {"to", c.closed_loop.seed_to}}}};
-  m["samples"] = report.samples;
-  m["commands"] = commands;
-  m["files"] = {"report.md", "report.html", "study_metrics.json", "data/", "models/", "predictions/",
-                "evaluation/", "sim/"};
-  if (c.closed_loop.enabled) m["files"].push_back("closed_loop/");
-  if (c.transfer.enabled) m["files"].push_back("transfer/");
-  write_text_file_atomic(join(out, "manifest.json"), dump_json(m) + "\n");
+  write_manifest(c, out, opt, report, commands);
   if (opt.log) *opt.log << "trajfuse run: report -> " << join(out, "report.html") << '\n';
 }
 

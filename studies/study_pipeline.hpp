@@ -11,6 +11,8 @@
 //   fuse         the fusion model on the evaluation samples           -> predictions/fused_eval.jsonl
 //   evaluate     fused vs baseline, and the baselines side by side    -> evaluation/
 //   closed-loop  every variant on the conflict scenarios, paired seeds -> closed_loop/
+//   transfer     paper Table 2, when the config has it                 -> transfer/
+//   ablation     variants x regimes, clean and noisy, when the config has it -> ablation/
 //   report       report.md + report.html linking every figure, study_metrics.json
 //
 // A step whose outputs are complete is not run again, so a killed run resumes

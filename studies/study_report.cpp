@@ -13,6 +13,7 @@
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
 #include "studies/sweep_runner.hpp"
+#include "studies/ablation_report.hpp"
 #include "studies/transfer_report.hpp"
 
 namespace trajfuse::sim {
@@ -263,6 +264,74 @@ std::map<std::string, double> read_study_metrics(const std::string& out_dir) {
   return m;
 }
 
+namespace {
+
+// Paper Table 2: the fusion applied to several frozen predictors.
+void add_transfer_section(const StudyConfig& c, const std::string& out_dir, StudyReport& r, std::vector<Block>& b) {
+  if (!c.transfer.enabled) return;
+  const fs::path out(out_dir);
+  using K = Block::Kind;
+  const std::vector<TransferRow> rows = read_transfer_rows(c, out_dir);
+  for (const auto& [k, v] : transfer_metrics(rows)) r.metrics[k] = v;
+  write_text_file_atomic((out / "transfer" / "transfer.json").string(), dump_json(transfer_json(c, rows)) + "\n");
+  b.push_back(make_block(K::kHeading, "## Applicability across predictors (paper Table 2)"));
+  b.push_back(make_block(K::kParagraph,
+      "Each frozen predictor fused with the EKF candidates by fusion models trained with seeds " +
+      join_seeds(c.transfer.seeds) + " on the run's training split (checkpoint chosen on the held-out one); "
+      "reduction = 1 - fused / predictor on the evaluation seeds, mean +- sample std over the seeds. "
+      "minADE_k rows fuse every mode of the predictor (K-mode fusion). Per seed: transfer/transfer.json."));
+  Block t = make_table({"predictor", "kind", "metric", "predictor ADE", "fused ADE", "ADE reduction",
+                        "predictor FDE", "fused FDE", "FDE reduction", "seeds"});
+  auto pm = [](const MeanStd& m) {
+    return std::isfinite(m.mean) ? fixed(100.0 * m.mean, 2) + " +- " + fixed(100.0 * m.std, 2) + " %" : "n/a";
+  };
+  for (const auto& row : rows) {
+    const MeanStd a = mean_std(row.ade_reduction);
+    t.rows.push_back({row.name, row.predictor, row.metric, fixed(row.baseline_ade, 3),
+                      fixed(mean_std(row.fused_ade).mean, 3), pm(a), fixed(row.baseline_fde, 3),
+                      fixed(mean_std(row.fused_fde).mean, 3), pm(mean_std(row.fde_reduction)),
+                      std::to_string(a.n) + " / " + std::to_string(c.transfer.seeds.size())});
+  }
+  b.push_back(t);
+}
+
+// Issue 16 item 6: every ablation variant x regime, on the evaluation seeds and the noisy families'.
+void add_ablation_section(const StudyConfig& c, const std::string& out_dir, StudyReport& r, std::vector<Block>& b) {
+  if (!c.ablation.enabled) return;
+  const std::vector<AblationTable> tables = read_ablation_tables(c, out_dir);
+  for (const auto& [k, v] : ablation_metrics(tables)) r.metrics[k] = v;
+  write_text_file_atomic((fs::path(out_dir) / "ablation" / "ablation.json").string(),
+                         dump_json(ablation_json(c, tables)) + "\n");
+  using K = Block::Kind;
+  b.push_back(make_block(K::kHeading, "## Ablation: fusion variants per regime"));
+  b.push_back(make_block(K::kParagraph,
+      "Each variant's fusion YAML trained like the run's fusion step (training split, the frozen baseline, "
+      "checkpoint chosen on the held-out split); cells: relative ADE improvement of the fused output over C_0, "
+      "% [seeded bootstrap 95 % interval of the evaluation config], from each variant's `trajfuse evaluate`. "
+      "Numbers: ablation/ablation.json."));
+  for (const auto& t : tables) {
+    std::string noisy;
+    for (const auto& f : c.ablation.noisy_families) noisy += (noisy.empty() ? "" : ", ") + f;
+    b.push_back(make_block(K::kParagraph, t.data == "clean"
+        ? "Evaluation seeds " + join_seeds(c.seeds.eval) + " of the run's families:"
+        : "Noisy families " + noisy + ", evaluation seeds " + join_seeds(c.seeds.eval) +
+              " (models trained on the clean study, the same frozen baseline):"));
+    Block tb = make_table({"variant"});
+    const AblationCell* counts = t.cells.empty() ? nullptr : t.cells.front().data();
+    for (std::size_t g = 0; g < t.groups.size(); ++g) {
+      tb.header.push_back(t.groups[g] + (counts ? " (n " + std::to_string(counts[g].count) + ")" : ""));
+    }
+    for (std::size_t v = 0; v < t.variants.size(); ++v) {
+      std::vector<std::string> row = {t.variants[v]};
+      for (const auto& cell : t.cells[v]) row.push_back(ablation_cell_text(cell));
+      tb.rows.push_back(row);
+    }
+    b.push_back(tb);
+  }
+}
+
+}  // namespace
+
 StudyReport write_study_report(const StudyConfig& c, const std::string& out_dir, const SweepConfig& sims,
                                const std::vector<std::string>& commands) {
   const fs::path out(out_dir);
@@ -335,31 +404,8 @@ StudyReport write_study_report(const StudyConfig& c, const std::string& out_dir,
     b.push_back(w);
   }
 
-  // Paper Table 2: the fusion applied to several frozen predictors.
-  if (c.transfer.enabled) {
-    const std::vector<TransferRow> rows = read_transfer_rows(c, out_dir);
-    for (const auto& [k, v] : transfer_metrics(rows)) r.metrics[k] = v;
-    write_text_file_atomic((out / "transfer" / "transfer.json").string(), dump_json(transfer_json(c, rows)) + "\n");
-    b.push_back(make_block(K::kHeading, "## Applicability across predictors (paper Table 2)"));
-    b.push_back(make_block(K::kParagraph,
-        "Each frozen predictor fused with the EKF candidates by fusion models trained with seeds " +
-        join_seeds(c.transfer.seeds) + " on the run's training split (checkpoint chosen on the held-out one); "
-        "reduction = 1 - fused / predictor on the evaluation seeds, mean +- sample std over the seeds. "
-        "minADE_k rows fuse every mode of the predictor (K-mode fusion). Per seed: transfer/transfer.json."));
-    Block t = make_table({"predictor", "kind", "metric", "predictor ADE", "fused ADE", "ADE reduction",
-                          "predictor FDE", "fused FDE", "FDE reduction", "seeds"});
-    auto pm = [](const MeanStd& m) {
-      return std::isfinite(m.mean) ? fixed(100.0 * m.mean, 2) + " +- " + fixed(100.0 * m.std, 2) + " %" : "n/a";
-    };
-    for (const auto& row : rows) {
-      const MeanStd a = mean_std(row.ade_reduction);
-      t.rows.push_back({row.name, row.predictor, row.metric, fixed(row.baseline_ade, 3),
-                        fixed(mean_std(row.fused_ade).mean, 3), pm(a), fixed(row.baseline_fde, 3),
-                        fixed(mean_std(row.fused_fde).mean, 3), pm(mean_std(row.fde_reduction)),
-                        std::to_string(a.n) + " / " + std::to_string(c.transfer.seeds.size())});
-    }
-    b.push_back(t);
-  }
+  add_transfer_section(c, out_dir, r, b);
+  add_ablation_section(c, out_dir, r, b);
 
   const fs::path cl_md = out / "closed_loop" / "closed_loop.md";
   if (c.closed_loop.enabled) {
