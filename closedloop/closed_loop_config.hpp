@@ -58,7 +58,8 @@ struct ClosedLoopConfig {
   // internal assertion (MSDevice_SSM::updatePassedEncounter) on some
   // crossing encounters at junctions (docs/closed_loop.md "SSM and SUMO 1.15").
   std::vector<std::string> ssm_without_pet = {};
-  std::vector<std::string> ssm_off = {"conflict_urban_red_light", "stress_red_light_runner", "stress_turn_across"};
+  std::vector<std::string> ssm_off = {"conflict_urban_red_light", "stress_red_light_runner", "stress_turn_across",
+                                       "stress_pull_out"};
   double collision_mingap_factor = 0.0;  // SUMO --collision.mingap-factor: 0 = only real contact
   void validate(const std::string& where) const;
 };

@@ -34,5 +34,5 @@ sumo:
   # device: SUMO 1.15's SSM aborts (MSDevice_SSM::updatePassedEncounter) on
   # some junction crossings (docs/closed_loop.md "SSM and SUMO 1.15").
   ssm_without_pet: []
-  ssm_off: [conflict_urban_red_light, stress_red_light_runner, stress_turn_across]
+  ssm_off: [conflict_urban_red_light, stress_red_light_runner, stress_turn_across, stress_pull_out]
   collision_mingap_factor: 0.0   # only real contact is a collision

@@ -59,12 +59,12 @@ families:
     quick_levels: [1.5, 4.5, 9]
   pull_out:
     scenario: ../scenarios/stress_pull_out.yaml
-    description: "On a sparse two-lane street a car pulls away from standstill beside the ego and changes into its lane 15 m ahead; the gentler the pull-away, the slower it enters."
+    description: "In a sparse 50 km/h grid a car standing at its red stop line pulls out across the ego's path from standstill, timed to reach it with the ego; the harder it pulls away, the later it starts and the less of its motion is in its history."
     parameter: stressors.ego_events.0.pull_accel
-    label: "pull-away acceleration (m/s^2)"
+    label: "pull-out acceleration from standstill (m/s^2)"
     range: [0.1, 6]
-    levels: [3, 2, 1.5, 1, 0.5, 0.25]
-    quick_levels: [3, 1, 0.25]
+    levels: [1, 2, 2.5, 3, 4, 6]
+    quick_levels: [1, 2.5, 6]
   turn_across:
     scenario: ../scenarios/stress_turn_across.yaml
     description: "In a sparse 50 km/h grid an oncoming car slows to 3.5 m/s and turns left across the ego's lane; the later it enters the junction, the closer the ego is when it crosses."

@@ -94,7 +94,8 @@ void EgoEventEngine::on_departed(const std::vector<std::string>& departed) {
   for (State& e : events_) {
     if (e.phase != Phase::inserted) continue;
     if (std::find(departed.begin(), departed.end(), e.id) != departed.end()) {
-      const bool crossing = e.event.kind == "red_light_runner" || e.event.kind == "turn_across";
+      const bool crossing = e.event.kind == "red_light_runner" || e.event.kind == "turn_across" ||
+                            (e.event.kind == "pull_out" && !e.event.route.empty());
       e.phase = crossing ? Phase::running : Phase::approaching;
       e.phase_ms = -1;  // set on the next step
     }
@@ -141,8 +142,12 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
           Vehicle::setSpeedMode(e.id, kSpeedModeNoDecelLimit);
           break;
         case Phase::running:
-          Vehicle::setSpeedMode(e.id, e.event.kind == "turn_across" ? kSpeedModeIgnoreRightOfWay
-                                                                     : runner_speed_mode(e.event));
+          if (e.event.kind == "pull_out") {
+            Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay & ~2);  // pulling out across (accel limit lifted)
+          } else {
+            Vehicle::setSpeedMode(e.id, e.event.kind == "turn_across" ? kSpeedModeIgnoreRightOfWay
+                                                                       : runner_speed_mode(e.event));
+          }
           break;
         default:
           break;
@@ -161,6 +166,8 @@ void EgoEventEngine::on_step(const SumoSession& session, std::int64_t t_ms, std:
     }
     if (e.event.kind == "cut_in") {
       step_cut_in(session, e, t_ms, step_ms);
+    } else if (e.event.kind == "pull_out" && !e.event.route.empty()) {
+      step_pull_across(session, e, t_ms, step_ms);
     } else if (e.event.kind == "pull_out") {
       step_pull_out(session, e, t_ms, step_ms);
     } else if (e.event.kind == "turn_across") {

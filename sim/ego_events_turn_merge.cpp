@@ -1,7 +1,8 @@
-// Two scripted conflicts of the stress families (docs/scenarios.md "Scripted
+// Three scripted conflicts of the stress families (docs/scenarios.md "Scripted
 // conflicts", docs/stress.md): a car turning across the ego's path at a
-// junction (turn_across) and an accelerating merger from an on-ramp
-// (ramp_merge). Apart from ego_events.cpp to keep both files small; the
+// junction (turn_across), an accelerating merger from an on-ramp
+// (ramp_merge) and a car pulling out across the ego's path from standstill
+// (pull_out with a route). Apart from ego_events.cpp to keep both files small; the
 // state machine and its phases are the same (sim/stressors.hpp).
 #include <libsumo/libsumo.h>
 
@@ -46,6 +47,35 @@ double ego_time_to_lane_end(const std::string& ego, double max_distance, double*
   *distance = d;
   return d / v;
 }
+
+// Where the ego's path and a crossing car's path meet: both continue the last
+// segment of their lane straight across the junction. Returns false unless
+// the lines cross ahead of both lane ends within 40 m; else the distances
+// from each lane's end to the crossing point.
+bool crossing_point(const std::string& ego_lane, const std::string& other_lane, double* d_ego, double* d_other) {
+  const auto a = libsumo::Lane::getShape(ego_lane).value;
+  const auto b = libsumo::Lane::getShape(other_lane).value;
+  if (a.size() < 2 || b.size() < 2) return false;
+  const auto& a1 = a[a.size() - 2];
+  const auto& a2 = a.back();
+  const auto& b1 = b[b.size() - 2];
+  const auto& b2 = b.back();
+  const double la = std::hypot(a2.x - a1.x, a2.y - a1.y), lb = std::hypot(b2.x - b1.x, b2.y - b1.y);
+  if (la <= 0.0 || lb <= 0.0) return false;
+  const double ax = (a2.x - a1.x) / la, ay = (a2.y - a1.y) / la, bx = (b2.x - b1.x) / lb, by = (b2.y - b1.y) / lb;
+  const double det = ax * (-by) - ay * (-bx);
+  if (std::fabs(det) < 0.2) return false;  // (nearly) parallel: not a crossing
+  const double rx = b2.x - a2.x, ry = b2.y - a2.y;
+  const double s = (rx * (-by) - ry * (-bx)) / det;  // along the ego's direction
+  const double u = (ax * ry - ay * rx) / det;        // along the other's direction
+  if (s < 0.0 || u < 0.0 || s > 40.0 || u > 40.0) return false;
+  *d_ego = s;
+  *d_other = u;
+  return true;
+}
+
+// m behind its stop line (the end of its approach) a pull-out stands.
+constexpr double kPullAcrossStandBack = 0.5;
 
 }  // namespace
 
@@ -190,6 +220,71 @@ void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::
         }
         accelerate();
         return;
+      default:
+        return;
+    }
+  });
+}
+
+// pull_out with a route (pulling out across): triggered as a red-light
+// runner, a car is added standing at the stop line of `route[0]` (a side
+// street crossing the ego's), and starts from standstill at `pull_accel`
+// (up to its approach's limit) at the moment that brings its front to the
+// ego's path (the crossing of both lanes' last segments) `arrival_offset` s
+// after the ego's front would reach it at its trigger-time speed: it moves
+// for t_a = sqrt(2 d / a) s before the conflict (d = its distance to the
+// ego's path), ignoring its red light and right of way. The gentler `a`,
+// the longer its accelerating approach is in its history before the
+// conflict; constant velocity, extrapolating its current speed a t, expects
+// it at the ego's path tau^2 / (2 t) s later than it comes, tau s before it
+// does (docs/stress.md "pull_out").
+void EgoEventEngine::step_pull_across(const SumoSession& session, State& e, std::int64_t t_ms,
+                                      std::int64_t step_ms) {
+  const EgoEvent& ev = e.event;
+  session.call(e.id, "scripting a car pulling out across the ego's path", [&] {
+    switch (e.phase) {
+      case Phase::waiting: {
+        double d_ego = 0.0;
+        const double t_ego = ego_time_to_lane_end(ego_, ev.trigger_distance, &d_ego);
+        if (t_ego < 0.0) return;
+        const auto tls = Vehicle::getNextTLS(ego_);
+        if (!tls.empty() && tls.front().state != 'G' && tls.front().state != 'g') return;
+        const std::string approach = ev.route.front() + "_0";
+        double to_path_ego = 0.0, to_path = 0.0;
+        if (!crossing_point(Vehicle::getLaneID(ego_), approach, &to_path_ego, &to_path)) return;
+        const double meet = (d_ego + to_path_ego) / Vehicle::getSpeed(ego_) + ev.arrival_offset;
+        const double t_a = std::sqrt(2.0 * (to_path + kPullAcrossStandBack) / ev.pull_accel);
+        const double start = std::max(0.0, meet - t_a);  // s from now it starts to move
+        const double length = libsumo::Lane::getLength(approach);
+        libsumo::Route::add(e.id + "_route", ev.route);
+        Vehicle::add(e.id, e.id + "_route", type_, "now", "0",
+                     sumo_number(std::max(0.0, length - kPullAcrossStandBack)), "0");
+        e.speed = libsumo::Lane::getMaxSpeed(approach);
+        e.start_speed = 0.0;
+        e.target_ms = t_ms + static_cast<std::int64_t>(std::llround(start * 1000.0));
+        e.phase = Phase::inserted;
+        e.phase_ms = t_ms;
+        ++started_pull_outs_;
+        return;
+      }
+      case Phase::inserted:
+        return;  // waits for its departure (on_departed)
+      case Phase::running: {
+        if (e.phase_ms < 0) {
+          e.phase_ms = t_ms;
+          Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay & ~2);  // and its type's accel limit
+          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
+          if (ev.pull_accel > Vehicle::getAccel(e.id)) Vehicle::setAccel(e.id, ev.pull_accel);
+        }
+        if (Vehicle::getRoadID(e.id) == ev.route[1] || t_ms >= e.target_ms + kTurnMergeHoldMs) {
+          release(session, e);
+          return;
+        }
+        // setSpeed commands the coming step, so aim at t + step.
+        const double moving = static_cast<double>(t_ms + step_ms - e.target_ms) / 1000.0;
+        Vehicle::setSpeed(e.id, moving <= 0.0 ? 0.0 : std::min(e.speed, ev.pull_accel * moving));
+        return;
+      }
       default:
         return;
     }

@@ -122,7 +122,7 @@ class EgoEventEngine {
     std::int64_t phase_ms = 0;  // when the phase began
     double speed = 0.0;         // m/s held (approach, cut) or at the start of braking
     int target_lane = 0;
-    std::int64_t target_ms = 0;  // pull_out: when its lane change began
+    std::int64_t target_ms = 0;  // pull_out: when its lane change began (across: when it starts to move)
     double start_speed = 0.0;    // red_light_runner, turn_across, ramp_merge: m/s it is added at
   };
   void step_cut_in(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
@@ -131,6 +131,7 @@ class EgoEventEngine {
   // sim/ego_events_turn_merge.cpp
   void step_turn_across(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
+  void step_pull_across(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void release(const SumoSession& session, State& e) const;
 
   std::vector<State> events_;

@@ -134,14 +134,15 @@ TEST(StressEvents, CutInGapMovesTheOutcome) {
   EXPECT_GE(d.metrics.at("collisions").get<int>(), 1);
 }
 
-// pull_out: the car stands beside the ego, pulls away at pull_accel (2 Hz
-// rows: 0.5 s x 1 m/s^2 = 0.5 m/s per row while it accelerates in its own
-// lane) and then enters the ego's lane ahead of it; the gentler the
-// pull-away, the slower it enters. Seed 1, cv: no collision at 2 m/s^2, a
-// collision at 0.5 (measured, docs/stress.md "Measured").
+// pull_out's lane-change form (stress_pull_out_lane_change, the family's
+// former scenario, kept as a control): the car stands beside the ego, pulls
+// away at pull_accel (2 Hz rows: 0.5 s x 1 m/s^2 = 0.5 m/s per row while it
+// accelerates in its own lane) and then enters the ego's lane ahead of it;
+// the gentler the pull-away, the slower it enters. Seed 1, cv: no collision
+// at 2 m/s^2, a collision at 0.5 (measured, docs/stress.md "Measured").
 TEST(StressEvents, PullOutFromStandstillEntersTheEgosLaneAndItsAccelerationMovesTheOutcome) {
   TempDir one;
-  const CliRun a = closed_loop(one, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=1");
+  const CliRun a = closed_loop(one, "stress_pull_out_lane_change", 1, "cv", "--set stressors.ego_events.0.pull_accel=1");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_EQ(a.metrics.at("ego_events").at("pull_out").get<int>(), 1);
   const auto rows = agent_rows(one.file("tracks.csv"), "ego_conflict_0");
@@ -155,13 +156,65 @@ TEST(StressEvents, PullOutFromStandstillEntersTheEgosLaneAndItsAccelerationMoves
   EXPECT_GE(ticks_ahead_in_ego_lane(one.file("tracks.csv")), 2);  // then in the ego's lane, ahead of it
 
   TempDir easy, hard;
-  const CliRun e = closed_loop(easy, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=2");
-  const CliRun h = closed_loop(hard, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=0.5");
+  const CliRun e = closed_loop(easy, "stress_pull_out_lane_change", 1, "cv", "--set stressors.ego_events.0.pull_accel=2");
+  const CliRun h = closed_loop(hard, "stress_pull_out_lane_change", 1, "cv", "--set stressors.ego_events.0.pull_accel=0.5");
   ASSERT_EQ(e.exit_code, 0) << e.err;
   ASSERT_EQ(h.exit_code, 0) << h.err;
   EXPECT_EQ(e.metrics.at("collisions").get<int>(), 0);
   EXPECT_GE(ticks_ahead_in_ego_lane(easy.file("tracks.csv")), 2);  // the easy level had its pull-out too
   EXPECT_GE(h.metrics.at("collisions").get<int>(), 1);
+}
+
+// pull_out across (stress_pull_out, the family): the car stands at its
+// red stop line on the side street (x = 151.6, heading north) and pulls out
+// across the ego's path at pull_accel from standstill. SUMO applies the
+// scripted speed v = a (t - t0) exactly and integrates positions with the
+// new speed (Euler, step dt = 0.1 s), so its displacement is
+// a (t - t0)^2 / 2 + a dt (t - t0) / 2 to within a dt^2 / 8 (0.005 m at
+// 2 m/s^2) plus the 4-decimal rounding of tracks.csv: 0.02 m and 0.02 m/s
+// allow for both and still fail on any other acceleration (0.1 m/s^2 off is
+// 0.05 m/s per row). Then the outcome: seed 1, cv survives 1 m/s^2 and not
+// 6, the oracle survives 6; seed 3, cv collides at 2.5 and ekf_mean, which
+// extrapolates the pull-away, does not (measured, docs/stress.md "Measured").
+TEST(StressEvents, APullOutAcrossStartsFromStandstillAtTheScriptedAccelerationAndItMovesTheOutcome) {
+  constexpr double kA = 2.0, kDt = 0.1;
+  TempDir d;
+  const CliRun r = closed_loop(d, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.metrics.at("ego_events").at("pull_out").get<int>(), 1);
+  const auto rows = agent_rows(d.file("tracks.csv"), "ego_conflict_0");
+  ASSERT_GE(rows.size(), 8u);
+  std::size_t first_moving = 0;
+  while (first_moving < rows.size() && rows[first_moving].speed < 1e-3) ++first_moving;
+  ASSERT_GE(first_moving, 4u) << "stands at its stop line for 2 s or more before it pulls out";
+  ASSERT_LT(first_moving + 4, rows.size());
+  EXPECT_NEAR(rows[0].x, 151.6, 0.05);
+  const double y0 = rows[0].y;
+  for (std::size_t i = 1; i < first_moving; ++i) EXPECT_NEAR(rows[i].y, y0, 1e-3) << "standing, row " << i;
+  const double t0 = rows[first_moving].t - rows[first_moving].speed / kA;
+  int checked = 0;
+  for (std::size_t i = first_moving; i < rows.size() && rows[i].lane != "r1c1-r2c1_0"; ++i) {
+    const double t = rows[i].t - t0;
+    EXPECT_NEAR(rows[i].speed, kA * t, 0.02) << "row " << i;
+    EXPECT_NEAR(rows[i].y - y0, kA * t * t / 2 + kA * kDt * t / 2, 0.02) << "row " << i;
+    EXPECT_NEAR(rows[i].x, 151.6, 0.05) << "straight across, row " << i;
+    ++checked;
+  }
+  EXPECT_GE(checked, 5) << "2.5 s or more of its pull-out before it is past the junction";
+
+  TempDir easy, hard, oracle, c3, k3;
+  const CliRun e = closed_loop(easy, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=1");
+  const CliRun h = closed_loop(hard, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=6");
+  const CliRun o = closed_loop(oracle, "stress_pull_out", 1, "oracle",
+                               "--set stressors.ego_events.0.pull_accel=6 --oracle-iterations 4");
+  const CliRun c = closed_loop(c3, "stress_pull_out", 3, "cv", "--set stressors.ego_events.0.pull_accel=2.5");
+  const CliRun k = closed_loop(k3, "stress_pull_out", 3, "ekf_mean", "--set stressors.ego_events.0.pull_accel=2.5");
+  for (const CliRun* x : {&e, &h, &o, &c, &k}) ASSERT_EQ(x->exit_code, 0) << x->err;
+  EXPECT_EQ(e.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(h.metrics.at("collisions").get<int>(), 1);
+  EXPECT_EQ(o.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(c.metrics.at("collisions").get<int>(), 1);
+  EXPECT_EQ(k.metrics.at("collisions").get<int>(), 0);
 }
 
 // red_light_runner with runner_accel: the runner pulls up to the street's
