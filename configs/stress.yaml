@@ -63,8 +63,8 @@ families:
     parameter: stressors.ego_events.0.pull_accel
     label: "pull-out acceleration from standstill (m/s^2)"
     range: [0.1, 6]
-    levels: [1, 2, 2.5, 3, 4, 6]
-    quick_levels: [1, 2.5, 6]
+    levels: [1, 1.5, 2, 2.5, 3, 6]
+    quick_levels: [1, 2, 6]
   turn_across:
     scenario: ../scenarios/stress_turn_across.yaml
     description: "In a sparse 50 km/h grid an oncoming car slows to 3.5 m/s and turns left across the ego's lane; the later it enters the junction, the closer the ego is when it crosses."

@@ -8,13 +8,15 @@
 # approach are in its 4 s history before the conflict. The difficulty key is
 # stressors.ego_events.0.pull_accel (6 m/s^2 here, the hardest level): the
 # harder it pulls away, the later it starts and the shorter its motion is in
-# its history when the ego must decide.
+# its history when the ego must decide. speed_dev 0: every car (the ego too)
+# drives at the limit, since the ego's own spread of desired speeds (13-15
+# m/s with the default 0.1) decided more than the difficulty key did.
 name: stress_pull_out
 family: urban_grid
 description: "sparse 50 km/h grid; a car standing at its red light pulls out across the ego's path at r1c1 at 6 m/s^2"
 duration: 25
 warmup: 20
-traffic: {demand: 60}
+traffic: {demand: 60, speed_dev: 0.0}
 stressors:
   drivers: {sigma: 0.0}
   assertive_lane_changes: {share: 0.0}

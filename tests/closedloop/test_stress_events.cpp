@@ -173,9 +173,10 @@ TEST(StressEvents, PullOutFromStandstillEntersTheEgosLaneAndItsAccelerationMoves
 // a (t - t0)^2 / 2 + a dt (t - t0) / 2 to within a dt^2 / 8 (0.005 m at
 // 2 m/s^2) plus the 4-decimal rounding of tracks.csv: 0.02 m and 0.02 m/s
 // allow for both and still fail on any other acceleration (0.1 m/s^2 off is
-// 0.05 m/s per row). Then the outcome: seed 1, cv survives 1 m/s^2 and not
-// 6, the oracle survives 6; seed 3, cv collides at 2.5 and ekf_mean, which
-// extrapolates the pull-away, does not (measured, docs/stress.md "Measured").
+// 0.05 m/s per row). Then the outcome on seed 1: cv survives 1.5 m/s^2 and
+// not 2, ekf_mean, which extrapolates the pull-away, survives 2.5, every
+// history-based variant collides at 6 and the oracle does not (measured on
+// seeds 1-8, all alike, docs/stress.md "Measured").
 TEST(StressEvents, APullOutAcrossStartsFromStandstillAtTheScriptedAccelerationAndItMovesTheOutcome) {
   constexpr double kA = 2.0, kDt = 0.1;
   TempDir d;
@@ -202,19 +203,19 @@ TEST(StressEvents, APullOutAcrossStartsFromStandstillAtTheScriptedAccelerationAn
   }
   EXPECT_GE(checked, 5) << "2.5 s or more of its pull-out before it is past the junction";
 
-  TempDir easy, hard, oracle, c3, k3;
-  const CliRun e = closed_loop(easy, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=1");
-  const CliRun h = closed_loop(hard, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=6");
+  TempDir easy, c2, k25, k6, oracle;
+  const CliRun e = closed_loop(easy, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=1.5");
+  const CliRun c = closed_loop(c2, "stress_pull_out", 1, "cv", "--set stressors.ego_events.0.pull_accel=2");
+  const CliRun k = closed_loop(k25, "stress_pull_out", 1, "ekf_mean", "--set stressors.ego_events.0.pull_accel=2.5");
+  const CliRun h = closed_loop(k6, "stress_pull_out", 1, "ekf_mean", "--set stressors.ego_events.0.pull_accel=6");
   const CliRun o = closed_loop(oracle, "stress_pull_out", 1, "oracle",
                                "--set stressors.ego_events.0.pull_accel=6 --oracle-iterations 4");
-  const CliRun c = closed_loop(c3, "stress_pull_out", 3, "cv", "--set stressors.ego_events.0.pull_accel=2.5");
-  const CliRun k = closed_loop(k3, "stress_pull_out", 3, "ekf_mean", "--set stressors.ego_events.0.pull_accel=2.5");
-  for (const CliRun* x : {&e, &h, &o, &c, &k}) ASSERT_EQ(x->exit_code, 0) << x->err;
+  for (const CliRun* x : {&e, &c, &k, &h, &o}) ASSERT_EQ(x->exit_code, 0) << x->err;
   EXPECT_EQ(e.metrics.at("collisions").get<int>(), 0);
-  EXPECT_GE(h.metrics.at("collisions").get<int>(), 1);
-  EXPECT_EQ(o.metrics.at("collisions").get<int>(), 0);
   EXPECT_GE(c.metrics.at("collisions").get<int>(), 1);
   EXPECT_EQ(k.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(h.metrics.at("collisions").get<int>(), 1);
+  EXPECT_EQ(o.metrics.at("collisions").get<int>(), 0);
 }
 
 // red_light_runner with runner_accel: the runner pulls up to the street's
