@@ -31,6 +31,9 @@ struct LiveOptions : ScenarioOptions {
   double radius = 0.0;
   bool has_radius = false;
   std::string state_read = "getters";
+  std::string pipeline = "on";
+  double sumo_step_length = 0.0, action_step_length = 0.0;  // 0: not given
+  int sumo_threads = 0;
   std::string cache_dir;
   bool quiet = false;
 };
@@ -65,6 +68,16 @@ int run_live_command(const LiveOptions& opt) {
   req.selection.radius = opt.radius;
   if (opt.has_radius && !(opt.radius > 0)) throw InputError("--radius: must be > 0 (m)");
   req.state_read = sim::parse_state_read(opt.state_read);
+  req.pipeline = opt.pipeline == "on";
+  // SUMO's stepping cost (bench/README.md, "Real time at 5,000 vehicles"):
+  // each a trade of SUMO's fidelity for speed, none on by default.
+  if (opt.sumo_step_length > 0) req.sim.step_length = opt.sumo_step_length;
+  if (opt.action_step_length > 0) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", opt.action_step_length);
+    req.sumo_args.insert(req.sumo_args.end(), {"--default.action-step-length", buf});
+  }
+  if (opt.sumo_threads > 0) req.sumo_args.insert(req.sumo_args.end(), {"--threads", std::to_string(opt.sumo_threads)});
   req.seed = static_cast<std::uint64_t>(opt.seed);
   req.out_dir = opt.out;
   req.cache_dir = opt.cache_dir;
@@ -116,6 +129,18 @@ void add_live_command(CLI::App& app, CommandSet& commands) {
       "m around any ego (with --egos)");
   sub->add_option("--state-read", opt->state_read, "how vehicle states are read: getters (default) or subscriptions")
       ->check(CLI::IsMember({"getters", "subscriptions"}));
+  sub->add_option("--pipeline", opt->pipeline,
+                  "on (default): SUMO steps to the next tick while this tick is predicted, on a second thread; "
+                  "off: one thread (same outputs)")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--sumo-step-length", opt->sumo_step_length,
+                  "s, SUMO's step (default: the sim config's, 0.1); 0.5 = one step per tick, cheaper, coarser driving")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--action-step-length", opt->action_step_length,
+                  "s, SUMO's --default.action-step-length: how often drivers decide (default: every step)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--sumo-threads", opt->sumo_threads, "SUMO's --threads (default: SUMO's, 1)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--cache-dir", opt->cache_dir,
                   "where compiled scenarios are kept (default: $TRAJFUSE_CACHE_DIR or ~/.cache/trajfuse)");
   sub->add_flag("--quiet", opt->quiet, "no progress or summary line");

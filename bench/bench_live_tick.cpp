@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "closedloop/live_pipeline.hpp"
 #include "closedloop/live_tick.hpp"
 #include "predictor/context_net.hpp"
 #include "predictor/baseline_cv.hpp"
@@ -123,6 +124,23 @@ BENCHMARK(BM_LiveTick)
     ->ArgsProduct({{100, 1000, 5000}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The pipelined mode's own cost (closedloop/live_pipeline.hpp): one tick's
+// hand-over to the worker thread and the wait for the one before, with no
+// work in it, so what is left is the two threads' wake-ups. SUMO and the
+// chain are what fill the 0.5 s in a real run; this is what the pipeline adds.
+void BM_TickPipelineHandOff(benchmark::State& state) {
+  std::size_t done = 0;
+  TickPipeline pipeline([&done](std::size_t) { ++done; });
+  std::size_t k = 0;
+  for (auto _ : state) {
+    pipeline.submit(k);
+    k = 1 - k;
+  }
+  pipeline.drain();
+  if (done != static_cast<std::size_t>(state.iterations())) state.SkipWithError("a tick was lost");
+}
+BENCHMARK(BM_TickPipelineHandOff)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "closedloop/live_pipeline.hpp"
 #include "common/cpu_time.hpp"
 #include "common/hash.hpp"
 #include "formats/csv_field.hpp"
@@ -40,22 +41,29 @@ struct TickRow {
   double t = 0.0;
   std::size_t present = 0, predicted = 0, warnings = 0;
   double sumo_step = 0.0, state_read = 0.0;
+  double gather = 0.0;  // copying the tracks out of the recorder (SUMO thread; in stages.context too)
   LiveStageSeconds stages;
-  // CPU seconds of this thread: SUMO's steps, the state read, the
-  // prediction (context, chain, warnings) and the output.
-  double cpu_sumo = 0.0, cpu_read = 0.0, cpu_predict = 0.0, cpu_output = 0.0;
+  // CPU seconds, per thread: the SUMO thread's steps, state read and track
+  // copy; the prediction thread's chain (context, chain, warnings) and
+  // output (one thread for both in serial mode).
+  double cpu_sumo = 0.0, cpu_read = 0.0, cpu_gather = 0.0, cpu_predict = 0.0, cpu_output = 0.0;
+  double tick_wall = 0.0;  // the SUMO thread's period for this tick (LiveRun::on_tick)
+  double wait = 0.0;       // of it, waiting for the prediction thread (pipelined)
+  double cpu_sumo_thread() const { return cpu_sumo + cpu_read + cpu_gather; }
+  double cpu_predict_thread() const { return cpu_predict + cpu_output; }
   double all() const {
     return sumo_step + state_read + stages.chain() + stages.warnings + stages.output;
   }
 };
 
 const std::vector<std::string> kStageNames = {"sumo_step", "state_read", "context", "baseline", "candidates",
-                                              "fusion",    "warnings",   "output",  "all"};
+                                              "fusion",    "warnings",   "output",  "all",      "tick_wall",
+                                              "wait"};
 
 double stage_of(const TickRow& r, std::size_t k) {
   const double v[] = {r.sumo_step,          r.state_read,      r.stages.context,
                       r.stages.baseline,    r.stages.candidates, r.stages.fusion,
-                      r.stages.warnings,    r.stages.output,   r.all()};
+                      r.stages.warnings,    r.stages.output,   r.all(), r.tick_wall, r.wait};
   return v[k];
 }
 
@@ -81,43 +89,64 @@ Json timing_json(const std::vector<TickRow>& rows, std::size_t predictions, cons
                               {"p95_ms", 1e3 * p95(v)}};
   }
   double chain = 0.0, all = 0.0;
-  std::size_t real_time = 0;
+  std::size_t real_time = 0, real_time_wall = 0;
   for (const auto& r : rows) {
     chain += r.stages.chain();
     all += r.all();
     if (r.all() <= req.sim.windows.dt) ++real_time;
+    if (r.tick_wall <= req.sim.windows.dt) ++real_time_wall;
   }
   Json t;
   t["format"] = kLiveTimingFormat;
   t["state_read"] = to_string(req.state_read);
+  t["pipeline"] = req.pipeline ? "on" : "off";
   t["stages"] = stages;
   // The prediction chain: context build + baseline + candidates + fusion.
   t["chain_us_per_prediction"] = predictions ? 1e6 * chain / static_cast<double>(predictions) : 0.0;
   t["all_stages_us_per_prediction"] = predictions ? 1e6 * all / static_cast<double>(predictions) : 0.0;
-  t["ticks_within_real_time"] = real_time;  // all stages <= the tick (dt) of wall time
+  t["ticks_within_real_time"] = real_time;  // the stages' sum <= the tick (dt) of wall time
+  t["ticks_within_real_time_tick_wall"] = real_time_wall;  // the tick's own wall time (tick_wall) <= dt
   // On a shared machine the wall times include waiting for a core: the CPU
   // seconds of the same work are the steadier figure.
-  double cs = 0, cr = 0, cp = 0, co = 0;
-  std::vector<double> per_tick_cpu;
+  double cs = 0, cr = 0, cg = 0, cp = 0, co = 0;
+  std::vector<double> per_tick_cpu, sumo_thread, predict_thread, longer;
   for (const auto& r : rows) {
     cs += r.cpu_sumo;
     cr += r.cpu_read;
+    cg += r.cpu_gather;
     cp += r.cpu_predict;
     co += r.cpu_output;
-    per_tick_cpu.push_back(r.cpu_sumo + r.cpu_read + r.cpu_predict + r.cpu_output);
+    per_tick_cpu.push_back(r.cpu_sumo_thread() + r.cpu_predict_thread());
+    sumo_thread.push_back(r.cpu_sumo_thread());
+    predict_thread.push_back(r.cpu_predict_thread());
+    longer.push_back(std::max(r.cpu_sumo_thread(), r.cpu_predict_thread()));
   }
-  t["cpu_seconds"] = {{"sumo_step", cs}, {"state_read", cr}, {"predict", cp}, {"output", co},
-                      {"all", cs + cr + cp + co},
+  t["cpu_seconds"] = {{"sumo_step", cs}, {"state_read", cr}, {"gather", cg}, {"predict", cp}, {"output", co},
+                      {"all", cs + cr + cg + cp + co},
                       {"all_p95_ms", 1e3 * p95(per_tick_cpu)},
                       {"predict_us_per_prediction", predictions ? 1e6 * cp / static_cast<double>(predictions) : 0.0}};
+  // Per thread and tick: the SUMO thread (steps, read, copy) and the
+  // prediction thread (chain, output); pipelined, a tick's period is bounded
+  // by the longer of the two, not their sum.
+  auto mean_p95 = [&](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (const double x : v) sum += x;
+    return Json{{"mean_ms", v.empty() ? 0.0 : 1e3 * sum / static_cast<double>(v.size())}, {"p95_ms", 1e3 * p95(v)}};
+  };
+  t["cpu_per_tick"] = {{"sumo_thread", mean_p95(sumo_thread)},
+                       {"predict_thread", mean_p95(predict_thread)},
+                       {"longer_thread", mean_p95(longer)},
+                       {"both", mean_p95(per_tick_cpu)}};
   Json columns = {"t", "present", "predicted", "warnings"};
   for (const auto& n : kStageNames) columns.push_back(n + "_ms");
-  for (const char* n : {"cpu_sumo_step_ms", "cpu_state_read_ms", "cpu_predict_ms", "cpu_output_ms"}) columns.push_back(n);
+  for (const char* n : {"cpu_sumo_step_ms", "cpu_state_read_ms", "cpu_gather_ms", "cpu_predict_ms", "cpu_output_ms"}) {
+    columns.push_back(n);
+  }
   Json table = Json::array();
   for (const auto& r : rows) {
     Json row = {r.t, r.present, r.predicted, r.warnings};
     for (std::size_t k = 0; k < kStageNames.size(); ++k) row.push_back(1e3 * stage_of(r, k));
-    for (const double c : {r.cpu_sumo, r.cpu_read, r.cpu_predict, r.cpu_output}) row.push_back(1e3 * c);
+    for (const double c : {r.cpu_sumo, r.cpu_read, r.cpu_gather, r.cpu_predict, r.cpu_output}) row.push_back(1e3 * c);
     table.push_back(std::move(row));
   }
   t["per_tick"] = {{"columns", columns}, {"rows", table}};
@@ -236,6 +265,129 @@ std::unique_ptr<OnlineChain> make_live_chain(const LiveRequest& r) {
   return std::make_unique<OnlineChain>(r.variant, r.predictor, std::move(baseline), std::move(fusion));
 }
 
+namespace {
+
+// One tick handed from the SUMO thread to the prediction: the tracks copied
+// out of the recorder (which the next SUMO step changes) and the SUMO side's
+// timings.
+struct TickSlot {
+  std::int64_t t_ms = 0;
+  const LaneGraph* lanes = nullptr;
+  TrackSet tracks;
+  std::vector<std::string> vehicles;
+  TickRow row;
+};
+
+// The run's state across ticks. on_tick runs on the SUMO thread (inside
+// run_scenario's loop); predict(slot) runs the chain and the output, on the
+// same thread (serial) or on the pipeline's worker (live_pipeline.hpp). Only
+// predict touches the ticker, writer, warnings and rows, so the two threads
+// share nothing but the slots, handed over under the pipeline's lock.
+class LiveRun {
+ public:
+  LiveRun(LiveTicker& ticker, LivePredictionWriter& writer, bool pipelined)
+      : ticker_(ticker), writer_(writer) {
+    if (pipelined) pipeline_ = std::make_unique<TickPipeline>([this](std::size_t k) { predict(slots_[k]); });
+  }
+
+  void on_tick(const RecordingTick& rt) {
+    const auto in_hook = Clock::now();
+    TickSlot& slot = slots_[next_];
+    TickRow& row = slot.row;
+    row = TickRow{};
+    slot.t_ms = rt.t_ms;
+    slot.lanes = rt.lanes;  // the run's lane graph, built when SUMO started
+    row.t = static_cast<double>(rt.t_ms) / 1000.0;
+    row.sumo_step = rt.sumo_step_seconds - last_sumo_;
+    row.state_read = rt.record_seconds - last_read_;
+    row.cpu_sumo = rt.sumo_step_cpu_seconds - last_sumo_cpu_;
+    row.cpu_read = rt.record_cpu_seconds - last_read_cpu_;
+    last_sumo_ = rt.sumo_step_seconds;
+    last_read_ = rt.record_seconds;
+    last_sumo_cpu_ = rt.sumo_step_cpu_seconds;
+    last_read_cpu_ = rt.record_cpu_seconds;
+    const double c0 = thread_cpu_seconds();
+    gather_tracks(rt, slot.tracks, slot.vehicles);
+    row.gather = since(in_hook);
+    row.cpu_gather = thread_cpu_seconds() - c0;
+    double wait = 0.0;
+    if (pipeline_) {
+      wait = pipeline_->submit(next_);
+      next_ = 1 - next_;  // the other slot is free: the worker finished it before this submit returned
+    } else {
+      predict(slot);
+    }
+    // The tick's wall time: from the SUMO thread's previous return to the
+    // loop to this one (SUMO's steps, the read, the copy, and the prediction
+    // in serial mode or the wait for the worker when pipelined).
+    const auto now = Clock::now();
+    tick_wall_.push_back(have_last_ ? std::chrono::duration<double>(now - last_return_).count()
+                                    : row.sumo_step + row.state_read + std::chrono::duration<double>(now - in_hook).count());
+    waits_.push_back(wait);
+    last_return_ = now;
+    have_last_ = true;
+  }
+
+  // After run_scenario: the last tick's prediction, and every tick's wall time.
+  void finish() {
+    if (pipeline_) {
+      pipeline_->drain();
+      pipeline_.reset();
+    }
+    for (std::size_t k = 0; k < rows_.size() && k < tick_wall_.size(); ++k) {
+      rows_[k].tick_wall = tick_wall_[k];
+      rows_[k].wait = waits_[k];
+    }
+  }
+
+  const std::vector<TickRow>& rows() const { return rows_; }
+  std::size_t warnings() const { return warnings_; }
+  const std::string& warnings_csv() const { return warnings_csv_; }
+
+ private:
+  void predict(TickSlot& slot) {
+    TickRow row = slot.row;
+    const double c0 = thread_cpu_seconds();
+    ticker_.set_map(slot.lanes);
+    const LiveTickOutput& tick = ticker_.tick(slot.t_ms, slot.tracks, slot.vehicles);
+    row.stages = tick.seconds;
+    row.stages.context += row.gather;
+    const double c1 = thread_cpu_seconds();
+    row.cpu_predict = c1 - c0;
+    const auto w0 = Clock::now();
+    writer_.write(tick);
+    for (const auto& w : tick.warnings) {
+      warnings_csv_ += format_double(row.t) + ",";
+      append_csv_field(warnings_csv_, w.ego);  // SUMO ids may hold commas: quoted as RFC 4180
+      warnings_csv_ += ",";
+      append_csv_field(warnings_csv_, w.other);
+      warnings_csv_ += "," + std::to_string(w.predicted_step) + "," + format_double(w.distance) + "\n";
+    }
+    row.stages.output = since(w0);
+    row.cpu_output = thread_cpu_seconds() - c1;
+    row.present = tick.present;
+    row.predicted = tick.predictions.size();
+    row.warnings = tick.warnings.size();
+    warnings_ += tick.warnings.size();
+    rows_.push_back(row);
+  }
+
+  LiveTicker& ticker_;
+  LivePredictionWriter& writer_;
+  TickSlot slots_[2];
+  std::size_t next_ = 0;
+  std::vector<TickRow> rows_;
+  std::size_t warnings_ = 0;
+  std::string warnings_csv_ = "t,ego,other,predicted_step,distance\n";
+  double last_sumo_ = 0.0, last_read_ = 0.0, last_sumo_cpu_ = 0.0, last_read_cpu_ = 0.0;
+  std::vector<double> tick_wall_, waits_;  // SUMO thread's, merged into the rows by finish()
+  Clock::time_point last_return_;
+  bool have_last_ = false;
+  std::unique_ptr<TickPipeline> pipeline_;  // last: destroyed (joined) first
+};
+
+}  // namespace
+
 LiveSummary run_live(const LiveRequest& req) {
   const auto t0 = Clock::now();
   StagedFolder staged(req.out_dir);  // the output folder is checked before any work
@@ -256,12 +408,6 @@ LiveSummary run_live(const LiveRequest& req) {
                        {"horizon", req.predictor.horizon},
                        {"frame", "world"}};
   LivePredictionWriter writer(predictions_file.stream(), header);
-  std::string warnings_csv = "t,ego,other,predicted_step,distance\n";
-  std::vector<TickRow> rows;
-  std::size_t warnings = 0;
-  TrackSet tracks;
-  std::vector<std::string> vehicles;
-  double last_sumo = 0.0, last_read = 0.0, last_sumo_cpu = 0.0, last_read_cpu = 0.0;
 
   RunOptions ro;
   ro.seed = req.seed;
@@ -269,59 +415,28 @@ LiveSummary run_live(const LiveRequest& req) {
   ro.log_path = (out / kSumoLog).string();
   ro.progress = req.progress;
   ro.state_read = req.state_read;
+  ro.sumo_args = req.sumo_args;
   // The history, the neighbours' histories and the perception latency, plus one.
   const auto latency_ticks = static_cast<std::size_t>(std::ceil(req.scenario.perception.latency / windows.dt));
   ro.keep_last = static_cast<std::size_t>(std::max(windows.history, windows.neighbor_history)) + latency_ticks + 1;
-  ro.on_tick = [&](const RecordingTick& rt) {
-    TickRow row;
-    row.t = static_cast<double>(rt.t_ms) / 1000.0;
-    row.sumo_step = rt.sumo_step_seconds - last_sumo;
-    row.state_read = rt.record_seconds - last_read;
-    row.cpu_sumo = rt.sumo_step_cpu_seconds - last_sumo_cpu;
-    row.cpu_read = rt.record_cpu_seconds - last_read_cpu;
-    last_sumo = rt.sumo_step_seconds;
-    last_read = rt.record_seconds;
-    last_sumo_cpu = rt.sumo_step_cpu_seconds;
-    last_read_cpu = rt.record_cpu_seconds;
-    const double c0 = thread_cpu_seconds();
-    ticker.set_map(rt.lanes);  // the run's lane graph, built when SUMO started
-    const auto g0 = Clock::now();
-    gather_tracks(rt, tracks, vehicles);
-    const double gather = since(g0);
-    const LiveTickOutput& tick = ticker.tick(rt.t_ms, tracks, vehicles);
-    row.stages = tick.seconds;
-    row.stages.context += gather;
-    const double c1 = thread_cpu_seconds();
-    row.cpu_predict = c1 - c0;
-    const auto w0 = Clock::now();
-    writer.write(tick);
-    for (const auto& w : tick.warnings) {
-      warnings_csv += format_double(row.t) + ",";
-      append_csv_field(warnings_csv, w.ego);  // SUMO ids may hold commas: quoted as RFC 4180
-      warnings_csv += ",";
-      append_csv_field(warnings_csv, w.other);
-      warnings_csv += "," + std::to_string(w.predicted_step) + "," + format_double(w.distance) + "\n";
-    }
-    row.stages.output = since(w0);
-    row.cpu_output = thread_cpu_seconds() - c1;
-    row.present = tick.present;
-    row.predicted = tick.predictions.size();
-    row.warnings = tick.warnings.size();
-    warnings += tick.warnings.size();
-    rows.push_back(row);
-  };
-  RunResult run = run_scenario(req.scenario, req.sim, ro);
+  RunResult run;
+  LiveRun live(ticker, writer, req.pipeline);
+  ro.on_tick = [&live](const RecordingTick& rt) { live.on_tick(rt); };
+  run = run_scenario(req.scenario, req.sim, ro);
+  live.finish();
   writer.finish();
   predictions_file.commit();
-  write_text_file_atomic((out / kWarnings).string(), warnings_csv);
+  write_text_file_atomic((out / kWarnings).string(), live.warnings_csv());
 
+  const std::vector<TickRow>& rows = live.rows();
   LiveSummary summary;
   summary.ticks = rows.size();
   summary.predictions = writer.records();
-  summary.warnings = warnings;
+  summary.warnings = live.warnings();
   for (const auto& r : rows) summary.max_vehicles = std::max(summary.max_vehicles, r.present);
 
-  write_text_file_atomic((out / kSummary).string(), summary_json(rows, summary.predictions, warnings).dump(2) + "\n");
+  write_text_file_atomic((out / kSummary).string(),
+                         summary_json(rows, summary.predictions, summary.warnings).dump(2) + "\n");
   Json timing = timing_json(rows, summary.predictions, req);
   timing["wall_seconds"] = {{"compile", run.compile_seconds}, {"simulate_and_predict", run.simulate_seconds},
                             {"total", since(t0)}};

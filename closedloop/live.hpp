@@ -49,6 +49,12 @@ struct LiveRequest {
   std::string fusion_checkpoint;  // fused
   LiveSelection selection;
   StateRead state_read = StateRead::getters;
+  // SUMO stepping on one thread, the prediction and output of the tick
+  // before on another (closedloop/live_pipeline.hpp); the outputs are the
+  // same either way, only timing.json differs.
+  bool pipeline = true;
+  // Extra SUMO options (--sumo-threads, --action-step-length), after the run's own.
+  std::vector<std::string> sumo_args;
   std::uint64_t seed = 0;
   std::string out_dir;
   std::string cache_dir;

@@ -17,7 +17,13 @@ import sys
 def rows_of(run_dir):
     t = json.load(open(run_dir + "/timing.json"))
     cols = t["per_tick"]["columns"]
-    return [dict(zip(cols, r)) for r in t["per_tick"]["rows"]]
+    rows = [dict(zip(cols, r)) for r in t["per_tick"]["rows"]]
+    # Since the pipeline (session 8) the copy of the tracks out of the recorder
+    # is timed on the SUMO thread as its own column; before, it was part of
+    # the prediction's CPU. Folded back in, so old and new runs compare.
+    for r in rows:
+        r["cpu_predict_ms"] += r.pop("cpu_gather_ms", 0.0)
+    return rows
 
 
 def table(rows, width):

@@ -104,7 +104,8 @@ bool EgoInserter::update(const SumoSession& session, std::int64_t t_ms) {
 }
 
 std::vector<std::string> sumo_options(const Scenario& s, const SimConfig& config, const SumoInputs& in,
-                                      std::uint64_t seed, const std::string& log_path) {
+                                      std::uint64_t seed, const std::string& log_path,
+                                      const std::vector<std::string>& extra) {
   std::vector<std::string> o;
   const auto* ext = std::get_if<ExternalScenario>(&s.road);
   if (!in.config.empty()) {
@@ -127,6 +128,7 @@ std::vector<std::string> sumo_options(const Scenario& s, const SimConfig& config
   if (!ext) o.insert(o.end(), {"--lanechange.duration", num(config.lane_change_duration)});
   if (!log_path.empty()) o.insert(o.end(), {"--error-log", log_path});
   if (ext) o.insert(o.end(), ext->args.begin(), ext->args.end());
+  o.insert(o.end(), extra.begin(), extra.end());
   return o;
 }
 
@@ -140,7 +142,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   const auto t1 = Clock::now();
   r.compile_seconds = std::chrono::duration<double>(t1 - t0).count();
 
-  const auto opts = sumo_options(s, config, r.inputs, options.seed, options.log_path);
+  const auto opts = sumo_options(s, config, r.inputs, options.seed, options.log_path, options.sumo_args);
   for (std::size_t i = 0; i < opts.size(); ++i) {
     const bool is_path = i > 0 && (opts[i - 1] == "-c" || opts[i - 1] == "-n" || opts[i - 1] == "-r" ||
                                    opts[i - 1] == "-a" || opts[i - 1] == "--error-log");

@@ -49,6 +49,7 @@ struct RunOptions {
   std::function<void(const RecordingTick&)> on_tick;
   std::size_t keep_last = 0;
   StateRead state_read = StateRead::getters;
+  std::vector<std::string> sumo_args;  // extra SUMO options, after the run's own (trajfuse live)
 };
 
 struct RunResult {
@@ -93,7 +94,8 @@ class EgoInserter {
 
 // The sumo options for a run (without the program name).
 std::vector<std::string> sumo_options(const Scenario& s, const SimConfig& config, const SumoInputs& in,
-                                      std::uint64_t seed, const std::string& log_path);
+                                      std::uint64_t seed, const std::string& log_path,
+                                      const std::vector<std::string>& extra = {});
 
 RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOptions& options);
 

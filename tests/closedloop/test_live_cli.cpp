@@ -3,9 +3,12 @@
 // independently from `trajfuse simulate`'s tracks of the same seed), the
 // outputs are byte-identical across runs and across the two ways of reading
 // the states, the fused chain runs on a cv baseline, and bad input leaves no
-// output (or the earlier complete one) behind.
+// output (or the earlier complete one) behind; the pipelined mode (SUMO on
+// one thread, the prediction of the tick before on another) writes the same
+// bytes as the serial one and fails the same way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -162,6 +165,89 @@ TEST(LiveCli, BadInputIsExit2AndLeavesNoOutputOrKeepsTheEarlierOne) {
                 .exit_code,
             2);
   EXPECT_EQ(read_file(out + "/summary.json"), "old\n");
+}
+
+TEST(LiveCli, PipelinedAndSerialRunsWriteTheSameBytes) {
+  TempDir ck, serial, piped;
+  const std::string fusion = write_fusion_checkpoint(ck);
+  // Fused over cv, every vehicle, plus an ego set so the warnings file has rows to compare.
+  const std::string args = highway() + kRun + "--fusion-checkpoint " + fusion + " --egos main_l0.0,main_l0.1 --radius 500 ";
+  auto r = live(args + "--pipeline off --out " + serial.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = live(args + "--pipeline on --out " + piped.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"predictions.jsonl.zst", "summary.json", "warnings.csv", "manifest.json"}) {
+    EXPECT_EQ(read_file(serial.file(f)), read_file(piped.file(f))) << f << " differs between serial and pipelined";
+  }
+  EXPECT_GT(prediction_lines(piped.file("predictions.jsonl.zst")).size(), 100u);
+  const auto ts = read_json_file(serial.file("timing.json"));
+  const auto tp = read_json_file(piped.file("timing.json"));
+  EXPECT_EQ(ts["pipeline"], "off");
+  EXPECT_EQ(tp["pipeline"], "on");
+  for (const auto* t : {&ts, &tp}) {
+    EXPECT_EQ((*t)["per_tick"]["rows"].size(), 41u);
+    EXPECT_GT((*t)["stages"]["tick_wall"]["total_s"].get<double>(), 0.0);
+    EXPECT_GT((*t)["cpu_per_tick"]["sumo_thread"]["mean_ms"].get<double>(), 0.0);
+    EXPECT_GT((*t)["cpu_per_tick"]["predict_thread"]["mean_ms"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(ts["stages"]["wait"]["total_s"].get<double>(), 0.0);  // nothing to wait for on one thread
+}
+
+int live_error_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(LiveCli, PipelinedPredictorFailureIsExit3OneLineAndNoOutput) {
+  TempDir dir;
+  // An external baseline that shakes hands, then answers garbage: it fails on
+  // the prediction thread, and the failure must reach the main thread.
+  const std::string script = dir.file("garbage.py");
+  write_file(script,
+             "import json, sys\n"
+             "for line in sys.stdin:\n"
+             "    if json.loads(line).get('type') == 'hello':\n"
+             "        print(json.dumps({'protocol': 'trajfuse.external/1'}), flush=True)\n"
+             "    else:\n"
+             "        print('garbage', flush=True)\n");
+  const std::string out = dir.file("out");
+  std::filesystem::create_directories(out);
+  write_file(out + "/manifest.json", "{\"format\": \"trajfuse.live/1\"}\n");  // an earlier complete run
+  for (const char* mode : {"on", "off"}) {
+    const auto r = live(highway() + kRun + "--predictor baseline --baseline external --external '/usr/bin/python3 " +
+                        script + "' --pipeline " + mode + " --out " + out);
+    EXPECT_EQ(r.exit_code, 3) << mode << ": " << r.err;
+    EXPECT_EQ(live_error_lines(r.err), 1) << mode << ": " << r.err;
+    EXPECT_NE(r.err.find("garbage"), std::string::npos) << r.err;
+    EXPECT_EQ(read_file(out + "/manifest.json"), "{\"format\": \"trajfuse.live/1\"}\n");
+    EXPECT_FALSE(std::filesystem::exists(out + "/predictions.jsonl.zst"));
+  }
+}
+
+TEST(LiveCli, PipelinedSumoErrorMidRunIsExit3OneLineAndNoOutput) {
+  TempDir dir;
+  // Two roads that do not meet: the trip departing at 20 s has no route,
+  // while the ticks before it are being predicted on the other thread.
+  const std::string net = make_network(
+      dir, "broken",
+      "<node id=\"a\" x=\"0\" y=\"0\"/><node id=\"b\" x=\"500\" y=\"0\"/>"
+      "<node id=\"c\" x=\"0\" y=\"100\"/><node id=\"d\" x=\"500\" y=\"100\"/>\n",
+      "<edge id=\"south\" from=\"a\" to=\"b\" speed=\"15\"/><edge id=\"north\" from=\"c\" to=\"d\" speed=\"15\"/>\n");
+  write_file(dir.file("broken.rou.xml"), R"(<routes>
+  <flow id="ok" from="south" to="south" begin="0" end="100" period="2"/>
+  <trip id="lost" depart="20" from="south" to="north"/>
+</routes>
+)");
+  const std::string out = dir.file("out");
+  for (const char* mode : {"on", "off"}) {
+    const auto r = live("--net " + net + " --routes " + dir.file("broken.rou.xml") +
+                        " --seed 1 --warmup 0 --duration 60 --predictor cv --pipeline " + mode + " --out " + out);
+    EXPECT_EQ(r.exit_code, 3) << mode << ": " << r.err;
+    EXPECT_EQ(live_error_lines(r.err), 1) << mode << ": " << r.err;
+    EXPECT_NE(r.err.find("vehicle 'lost'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("t=20.000 s"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << mode;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    }
+  }
 }
 
 }  // namespace
