@@ -298,14 +298,10 @@ class LiveRun {
     slot.t_ms = rt.t_ms;
     slot.lanes = rt.lanes;  // the run's lane graph, built when SUMO started
     row.t = static_cast<double>(rt.t_ms) / 1000.0;
-    row.sumo_step = rt.sumo_step_seconds - last_sumo_;
-    row.state_read = rt.record_seconds - last_read_;
-    row.cpu_sumo = rt.sumo_step_cpu_seconds - last_sumo_cpu_;
-    row.cpu_read = rt.record_cpu_seconds - last_read_cpu_;
-    last_sumo_ = rt.sumo_step_seconds;
-    last_read_ = rt.record_seconds;
-    last_sumo_cpu_ = rt.sumo_step_cpu_seconds;
-    last_read_cpu_ = rt.record_cpu_seconds;
+    row.sumo_step = rt.sumo_step_seconds;  // this tick's (run.hpp)
+    row.state_read = rt.record_seconds;
+    row.cpu_sumo = rt.sumo_step_cpu_seconds;
+    row.cpu_read = rt.record_cpu_seconds;
     const double c0 = thread_cpu_seconds();
     gather_tracks(rt, slot.tracks, slot.vehicles);
     row.gather = since(in_hook);
@@ -379,7 +375,6 @@ class LiveRun {
   std::vector<TickRow> rows_;
   std::size_t warnings_ = 0;
   std::string warnings_csv_ = "t,ego,other,predicted_step,distance\n";
-  double last_sumo_ = 0.0, last_read_ = 0.0, last_sumo_cpu_ = 0.0, last_read_cpu_ = 0.0;
   std::vector<double> tick_wall_, waits_;  // SUMO thread's, merged into the rows by finish()
   Clock::time_point last_return_;
   bool have_last_ = false;

@@ -68,9 +68,18 @@ class TickReader {
     r_.record_cpu_seconds += thread_cpu_seconds() - c0;
     r_.record_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     if (options_.on_tick) {
-      options_.on_tick({t, &recorder_, &ids, &r_.lanes, r_.sumo_step_seconds, r_.record_seconds,
-                        r_.sumo_step_cpu_seconds, r_.record_cpu_seconds});
+      options_.on_tick({t, &recorder_, &ids, &r_.lanes, r_.sumo_step_seconds - last_[0], r_.record_seconds - last_[1],
+                        r_.sumo_step_cpu_seconds - last_[2], r_.record_cpu_seconds - last_[3]});
     }
+    mark();
+  }
+
+  // A tick time: the next tick's seconds count from here (warm-up ticks too).
+  void mark() {
+    last_[0] = r_.sumo_step_seconds;
+    last_[1] = r_.record_seconds;
+    last_[2] = r_.sumo_step_cpu_seconds;
+    last_[3] = r_.record_cpu_seconds;
   }
 
  private:
@@ -81,6 +90,7 @@ class TickReader {
   bool subscribing_;
   StateSubscriptions subscriptions_;
   std::vector<VehicleState> states_;
+  double last_[4] = {0.0, 0.0, 0.0, 0.0};  // the run's totals at the tick time before
 };
 
 }  // namespace
@@ -211,6 +221,8 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
     if (recording) {
       stressors.on_step(session, t, count);
       if (recorder.is_tick(t)) reader.record(t);
+    } else if (recorder.is_tick(t)) {
+      reader.mark();
     }
     if (options.progress && t >= next_progress) {
       options.progress({static_cast<double>(t) / 1000.0, static_cast<double>(end_ms) / 1000.0, count});

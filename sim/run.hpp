@@ -26,8 +26,10 @@ struct RunProgress {
 };
 
 // What a run hands `RunOptions::on_tick` at every recording tick (trajfuse
-// live): the recorder just updated, the vehicles on the road, and the
-// stages' seconds so far (wall clock, cumulative).
+// live): the recorder just updated, the vehicles on the road, and this
+// tick's stage seconds: SUMO's steps and the state reads since the tick time
+// before (a warm-up tick time too, so the first recorded tick does not carry
+// the whole warm-up), wall clock and CPU of this thread.
 struct RecordingTick {
   std::int64_t t_ms = 0;
   const Recorder* recorder = nullptr;
@@ -35,7 +37,7 @@ struct RecordingTick {
   const LaneGraph* lanes = nullptr;
   double sumo_step_seconds = 0.0;
   double record_seconds = 0.0;  // state read, subscriptions included
-  double sumo_step_cpu_seconds = 0.0, record_cpu_seconds = 0.0;  // the same, CPU of this thread
+  double sumo_step_cpu_seconds = 0.0, record_cpu_seconds = 0.0;
 };
 
 struct RunOptions {

@@ -191,6 +191,15 @@ TEST(LiveCli, PipelinedAndSerialRunsWriteTheSameBytes) {
     EXPECT_GT((*t)["cpu_per_tick"]["predict_thread"]["mean_ms"].get<double>(), 0.0);
   }
   EXPECT_EQ(ts["stages"]["wait"]["total_s"].get<double>(), 0.0);  // nothing to wait for on one thread
+  // The first tick's SUMO time is its own 5 steps, not the 300 of the 30 s warm-up before it.
+  const auto& cols = ts["per_tick"]["columns"];
+  const auto col = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "cpu_sumo_step_ms") - cols.begin());
+  ASSERT_LT(col, cols.size());
+  const auto& rows = ts["per_tick"]["rows"];
+  double others = 0.0;
+  for (std::size_t k = 1; k < rows.size(); ++k) others += rows[k][col].get<double>();
+  others /= static_cast<double>(rows.size() - 1);
+  EXPECT_LT(rows[0][col].get<double>(), 10.0 * others) << "the first tick carries the warm-up";
 }
 
 int live_error_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
