@@ -31,7 +31,7 @@ struct LiveOptions : ScenarioOptions {
   double radius = 0.0;
   bool has_radius = false;
   std::string state_read = "getters";
-  std::string pipeline = "on";
+  std::string pipeline = "off";
   double sumo_step_length = 0.0, action_step_length = 0.0;  // 0: not given
   int sumo_threads = 0;
   std::string cache_dir;
@@ -130,8 +130,8 @@ void add_live_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--state-read", opt->state_read, "how vehicle states are read: getters (default) or subscriptions")
       ->check(CLI::IsMember({"getters", "subscriptions"}));
   sub->add_option("--pipeline", opt->pipeline,
-                  "on (default): SUMO steps to the next tick while this tick is predicted, on a second thread; "
-                  "off: one thread (same outputs)")
+                  "on: SUMO steps to the next tick while this tick is predicted, on a second thread (for a free "
+                  "second core); off (default): one thread; the same outputs")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--sumo-step-length", opt->sumo_step_length,
                   "s, SUMO's step (default: the sim config's, 0.1); 0.5 = one step per tick, cheaper, coarser driving")

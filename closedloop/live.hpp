@@ -51,8 +51,10 @@ struct LiveRequest {
   StateRead state_read = StateRead::getters;
   // SUMO stepping on one thread, the prediction and output of the tick
   // before on another (closedloop/live_pipeline.hpp); the outputs are the
-  // same either way, only timing.json differs.
-  bool pipeline = true;
+  // same either way, only timing.json differs. Off by default (`trajfuse
+  // live --pipeline`): on this shared 2-core machine it was not faster
+  // (bench/README.md, "Real time at 5,000 vehicles").
+  bool pipeline = false;
   // Extra SUMO options (--sumo-threads, --action-step-length), after the run's own.
   std::vector<std::string> sumo_args;
   std::uint64_t seed = 0;
