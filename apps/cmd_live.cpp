@@ -5,6 +5,7 @@
 #ifdef TRAJFUSE_WITH_SUMO
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -73,6 +74,12 @@ int run_live_command(const LiveOptions& opt) {
   // each a trade of SUMO's fidelity for speed, none on by default.
   if (opt.sumo_step_length > 0) req.sim.step_length = opt.sumo_step_length;
   if (opt.action_step_length > 0) {
+    // SUMO would round a non-multiple to one, with only a warning in sumo.log.
+    const double steps = opt.action_step_length / req.sim.step_length;
+    if (std::round(steps) < 1 || std::abs(steps - std::round(steps)) > 1e-6) {
+      throw InputError("--action-step-length: " + std::to_string(opt.action_step_length) +
+                       " s is not a whole number of SUMO steps (" + std::to_string(req.sim.step_length) + " s)");
+    }
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", opt.action_step_length);
     req.sumo_args.insert(req.sumo_args.end(), {"--default.action-step-length", buf});

@@ -164,6 +164,12 @@ TEST(LiveCli, BadInputIsExit2AndLeavesNoOutputOrKeepsTheEarlierOne) {
   EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --baseline context_net --predictor baseline --out " + out)
                 .exit_code,
             2);
+  // SUMO's stepping options: a step that does not divide the 0.5 s tick, an
+  // action step that is not a whole number of steps, no threads.
+  EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --sumo-step-length 0.3 --out " + out).exit_code, 2);
+  EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --action-step-length 0.25 --out " + out).exit_code, 2);
+  EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --sumo-threads 0 --out " + out).exit_code, 2);
+  EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --pipeline maybe --out " + out).exit_code, 2);
   EXPECT_EQ(read_file(out + "/summary.json"), "old\n");
 }
 
@@ -200,6 +206,23 @@ TEST(LiveCli, PipelinedAndSerialRunsWriteTheSameBytes) {
   for (std::size_t k = 1; k < rows.size(); ++k) others += rows[k][col].get<double>();
   others /= static_cast<double>(rows.size() - 1);
   EXPECT_LT(rows[0][col].get<double>(), 10.0 * others) << "the first tick carries the warm-up";
+}
+
+TEST(LiveCli, SumoSteppingOptionsReachSumoAndTheManifest) {
+  TempDir out;
+  const auto r = live(highway() + kRun + "--predictor cv --sumo-step-length 0.5 --action-step-length 0.5 " +
+                      "--sumo-threads 2 --out " + out.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto opts = manifest(out)["sumo"]["options"].get<std::vector<std::string>>();
+  auto value_of = [&](const std::string& key) {
+    const auto it = std::find(opts.begin(), opts.end(), key);
+    return it == opts.end() || it + 1 == opts.end() ? std::string("(none)") : *(it + 1);
+  };
+  EXPECT_EQ(value_of("--step-length"), "0.5");
+  EXPECT_EQ(value_of("--default.action-step-length"), "0.5");
+  EXPECT_EQ(value_of("--threads"), "2");
+  EXPECT_EQ(read_json_file(out.file("summary.json"))["ticks"], 41);  // still one tick every 0.5 s
+  EXPECT_GT(prediction_lines(out.file("predictions.jsonl.zst")).size(), 0u);
 }
 
 int live_error_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
