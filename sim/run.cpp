@@ -68,9 +68,18 @@ class TickReader {
     r_.record_cpu_seconds += thread_cpu_seconds() - c0;
     r_.record_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     if (options_.on_tick) {
-      options_.on_tick({t, &recorder_, &ids, &r_.lanes, r_.sumo_step_seconds, r_.record_seconds,
-                        r_.sumo_step_cpu_seconds, r_.record_cpu_seconds});
+      options_.on_tick({t, &recorder_, &ids, &r_.lanes, r_.sumo_step_seconds - last_[0], r_.record_seconds - last_[1],
+                        r_.sumo_step_cpu_seconds - last_[2], r_.record_cpu_seconds - last_[3]});
     }
+    mark();
+  }
+
+  // A tick time: the next tick's seconds count from here (warm-up ticks too).
+  void mark() {
+    last_[0] = r_.sumo_step_seconds;
+    last_[1] = r_.record_seconds;
+    last_[2] = r_.sumo_step_cpu_seconds;
+    last_[3] = r_.record_cpu_seconds;
   }
 
  private:
@@ -81,6 +90,7 @@ class TickReader {
   bool subscribing_;
   StateSubscriptions subscriptions_;
   std::vector<VehicleState> states_;
+  double last_[4] = {0.0, 0.0, 0.0, 0.0};  // the run's totals at the tick time before
 };
 
 }  // namespace
@@ -104,7 +114,8 @@ bool EgoInserter::update(const SumoSession& session, std::int64_t t_ms) {
 }
 
 std::vector<std::string> sumo_options(const Scenario& s, const SimConfig& config, const SumoInputs& in,
-                                      std::uint64_t seed, const std::string& log_path) {
+                                      std::uint64_t seed, const std::string& log_path,
+                                      const std::vector<std::string>& extra) {
   std::vector<std::string> o;
   const auto* ext = std::get_if<ExternalScenario>(&s.road);
   if (!in.config.empty()) {
@@ -127,6 +138,7 @@ std::vector<std::string> sumo_options(const Scenario& s, const SimConfig& config
   if (!ext) o.insert(o.end(), {"--lanechange.duration", num(config.lane_change_duration)});
   if (!log_path.empty()) o.insert(o.end(), {"--error-log", log_path});
   if (ext) o.insert(o.end(), ext->args.begin(), ext->args.end());
+  o.insert(o.end(), extra.begin(), extra.end());
   return o;
 }
 
@@ -140,7 +152,7 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
   const auto t1 = Clock::now();
   r.compile_seconds = std::chrono::duration<double>(t1 - t0).count();
 
-  const auto opts = sumo_options(s, config, r.inputs, options.seed, options.log_path);
+  const auto opts = sumo_options(s, config, r.inputs, options.seed, options.log_path, options.sumo_args);
   for (std::size_t i = 0; i < opts.size(); ++i) {
     const bool is_path = i > 0 && (opts[i - 1] == "-c" || opts[i - 1] == "-n" || opts[i - 1] == "-r" ||
                                    opts[i - 1] == "-a" || opts[i - 1] == "--error-log");
@@ -209,6 +221,8 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
     if (recording) {
       stressors.on_step(session, t, count);
       if (recorder.is_tick(t)) reader.record(t);
+    } else if (recorder.is_tick(t)) {
+      reader.mark();
     }
     if (options.progress && t >= next_progress) {
       options.progress({static_cast<double>(t) / 1000.0, static_cast<double>(end_ms) / 1000.0, count});
