@@ -41,14 +41,6 @@ families:
     range: [0, 9]
     levels: [2, 4, 5, 6, 7.5, 9]
     quick_levels: [2, 5, 9]
-  red_light_runner:
-    scenario: ../scenarios/stress_red_light_runner.yaml
-    description: "A car runs its red light across the ego's path, arriving with it; it accelerates ever harder from an ever lower speed."
-    parameter: stressors.ego_events.0.runner_accel
-    label: "runner's acceleration (m/s^2)"
-    range: [0, 6]
-    levels: [0, 1, 2, 3, 4.5, 6]
-    quick_levels: [0, 3, 6]
   lead_two_stage_brake:
     scenario: ../scenarios/stress_lead_two_stage_brake.yaml
     description: "In sparse traffic a leader cuts in 12 m ahead, brakes gently (1.5 m/s^2 for 3 s), then harder: the regime shows in its history."
