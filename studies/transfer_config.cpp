@@ -96,8 +96,14 @@ nlohmann::ordered_json study_transfer_json(const StudyTransfer& t) {
   j["seeds"] = t.seeds;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const auto& p : t.predictors) {
-    list.push_back({{"name", p.name}, {"predictor", p.predictor}, {"config", p.config}, {"path", p.path},
-                    {"eval_path", p.eval_path}, {"command", p.command}, {"top_k", p.top_k}});
+    nlohmann::ordered_json entry = {{"name", p.name},           {"predictor", p.predictor}, {"config", p.config},
+                                    {"path", p.path},           {"eval_path", p.eval_path}, {"command", p.command},
+                                    {"top_k", p.top_k}};
+    // The policy changes the fused modes, so it is part of the plan's hash
+    // (a finished run of another policy is refused, not reported as this one);
+    // `all`, the default, is left out so that runs made before the key existed keep their hash.
+    if (p.mode_policy != "all") entry["mode_policy"] = p.mode_policy;
+    list.push_back(std::move(entry));
   }
   j["predictors"] = std::move(list);
   return j;

@@ -39,6 +39,17 @@ TEST(TransferConfig, AbsentIsOffAndLeavesTheConfigHashAlone) {
   EXPECT_TRUE(transfer_sources(c, "/o").empty());
 }
 
+TEST(TransferConfig, TheModePolicyIsPartOfThePlanOnlyWhenNotTheDefault) {
+  const std::string head = "transfer:\n  predictors:\n    - {name: k, predictor: context_net, top_k: 5";
+  const std::string plain = study_config_json(study_config_from_yaml(head + "}\n", "r.yaml"));
+  const std::string all = study_config_json(study_config_from_yaml(head + ", mode_policy: all}\n", "r.yaml"));
+  const std::string diverse = study_config_json(study_config_from_yaml(head + ", mode_policy: diverse}\n", "r.yaml"));
+  EXPECT_EQ(all, plain);  // the default written out: the same plan as before the key existed
+  EXPECT_EQ(plain.find("mode_policy"), std::string::npos);
+  EXPECT_NE(diverse, plain);  // another policy is another run: a finished `all` run is not this one
+  EXPECT_NE(diverse.find("\"top_k\":5,\"mode_policy\":\"diverse\""), std::string::npos) << diverse;
+}
+
 TEST(TransferConfig, ShippedTransferConfigReadsAndEveryBadKeyNamesFileLineAndKey) {
   const StudyConfig c = load_study_config(source_dir() + "/configs/run_transfer.yaml");
   ASSERT_TRUE(c.transfer.enabled);
