@@ -33,6 +33,11 @@ struct StandstillGateConfig {
   bool enabled = true;
   double speed = 0.5;  // m/s, the stationary threshold of method.md section 9
   int steps = 1;       // history steps that must all be slower than `speed` (1: v_now of method.md 9)
+  // Training only: false (the format-2 behaviour before this key) leaves gated
+  // samples out of every epoch, true trains on them like the paper (their
+  // ungated output gets the gradient; inference still gives them C_0).
+  // Checkpoints write the key only when true, so older files read as false.
+  bool train_on_gated = false;
 };
 
 // The nearest neighbour ahead in the agent's lane (feature frame: x > 0,

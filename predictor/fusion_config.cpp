@@ -16,6 +16,7 @@ void declare_keys(ConfigKeys& k, FusionConfig& c) {
       .add("extended.standstill_gate.speed", e.standstill_gate.speed, {positive()})
       .add("extended.standstill_gate.steps", e.standstill_gate.steps,
            {rule([](double x) { return x >= 1 && x <= 7; }, "must be between 1 and 7 (history steps)")})
+      .add("extended.standstill_gate.train_on_gated", e.standstill_gate.train_on_gated)
       .add("extended.leader.enabled", e.leader.enabled)
       .add("extended.leader.range", e.leader.range, {positive()})
       .add("extended.leader.lane_half_width", e.leader.lane_half_width, {positive()})
@@ -117,9 +118,12 @@ nlohmann::ordered_json fusion_config_to_json(const FusionConfig& c) {
   if (c.is_paper()) return j;  // exactly the pre-variant keys (byte-identical checkpoints)
   const ExtendedFusionConfig& e = c.extended;
   j["variant"] = fusion_variant_name(c.variant);
+  nlohmann::ordered_json gate = {
+      {"enabled", e.standstill_gate.enabled}, {"speed", e.standstill_gate.speed}, {"steps", e.standstill_gate.steps}};
+  // Written only when set: checkpoints without it are byte for byte what they were.
+  if (e.standstill_gate.train_on_gated) gate["train_on_gated"] = true;
   j["extended"] = {
-      {"standstill_gate",
-       {{"enabled", e.standstill_gate.enabled}, {"speed", e.standstill_gate.speed}, {"steps", e.standstill_gate.steps}}},
+      {"standstill_gate", std::move(gate)},
       {"leader",
        {{"enabled", e.leader.enabled},
         {"range", e.leader.range},

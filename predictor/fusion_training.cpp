@@ -126,13 +126,15 @@ template AdeFde evaluate_fusion<double>(const DenseNetwork<double>&, const Batch
                                         const BatchMatrix<double>&, const BatchMatrix<double>&,
                                         const std::vector<char>*);
 
-std::vector<double> regime_weights(const FusionDataset& train, double balance) {
+std::vector<double> regime_weights(const FusionDataset& train, double balance, bool include_gated) {
   if (!(balance > 0)) return {};
+  const std::vector<char> none;
+  const std::vector<char>& left_out = include_gated ? none : train.gated;
   constexpr int kRegimes = 6;
   std::array<double, kRegimes> count{};
   double total = 0.0;
   for (int i = 0; i < train.size(); ++i) {
-    if (!train.gated.empty() && train.gated[static_cast<std::size_t>(i)]) continue;
+    if (!left_out.empty() && left_out[static_cast<std::size_t>(i)]) continue;
     const int r = train.regime.empty() ? -1 : train.regime[static_cast<std::size_t>(i)];
     if (r < 0) {
       throw InputError("training sample " + std::to_string(i + 1) +
@@ -147,7 +149,7 @@ std::vector<double> regime_weights(const FusionDataset& train, double balance) {
   std::vector<double> w(static_cast<std::size_t>(train.size()), 0.0);
   double sum = 0.0;
   for (int i = 0; i < train.size(); ++i) {
-    if (!train.gated.empty() && train.gated[static_cast<std::size_t>(i)]) continue;
+    if (!left_out.empty() && left_out[static_cast<std::size_t>(i)]) continue;
     const double n_r = count[static_cast<std::size_t>(train.regime[static_cast<std::size_t>(i)])];
     w[static_cast<std::size_t>(i)] = std::pow(total / (present * n_r), balance);
     sum += w[static_cast<std::size_t>(i)];
@@ -177,13 +179,16 @@ FusionModel train_fusion(const PredictorConfig& predictor, const FusionConfig& c
   Adam<TrainScalar> adam(net, config.adam);
 
   TrainData data = to_train_data(train, model.stats);
-  data.weight = regime_weights(train, config.regime_balance());
+  const bool train_on_gated = config.extended.standstill_gate.train_on_gated;
+  data.weight = regime_weights(train, config.regime_balance(), train_on_gated);
   const TrainData held = to_train_data(heldout, model.stats);
-  // Samples the standstill gate fixes to C_0 carry no gradient: left out.
-  // Without the gate this is 0..N-1, so the paper's order is unchanged.
+  // Samples the standstill gate fixes to C_0 carry no gradient: left out,
+  // unless train_on_gated (then trained like the paper, docs/fusion.md
+  // "Robustness"). Without the gate, or with train_on_gated, this is 0..N-1,
+  // so the paper's order is unchanged.
   std::vector<int> trainable;
   for (int i = 0; i < train.size(); ++i) {
-    if (train.gated.empty() || !train.gated[static_cast<std::size_t>(i)]) trainable.push_back(i);
+    if (train_on_gated || train.gated.empty() || !train.gated[static_cast<std::size_t>(i)]) trainable.push_back(i);
   }
   if (trainable.empty()) throw InputError("every training sample is gated by the standstill gate");
 

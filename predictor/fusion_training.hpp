@@ -34,8 +34,9 @@ AdeFde evaluate_fusion(const DenseNetwork<Scalar>& network, const BatchMatrix<Sc
                        const std::vector<char>* gated = nullptr);
 
 // Regime-balance sample weights (FusionConfig::regime_balance, mean 1 over
-// the samples not gated); empty when the balance is 0. InputError when a
-// sample has no regime label.
-std::vector<double> regime_weights(const FusionDataset& train, double balance);
+// the samples not gated, or over all of them with include_gated, i.e.
+// extended.standstill_gate.train_on_gated); empty when the balance is 0.
+// InputError when a sample has no regime label.
+std::vector<double> regime_weights(const FusionDataset& train, double balance, bool include_gated = false);
 
 }  // namespace trajfuse

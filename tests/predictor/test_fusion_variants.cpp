@@ -249,6 +249,81 @@ TEST(ExtendedCheckpoint, FormatAndVariantMustAgree) {
   }
 }
 
+// extended.standstill_gate.train_on_gated (docs/fusion.md "Robustness"):
+// off by default and absent from checkpoints unless set, so older format-2
+// files read as before.
+TEST(TrainOnGated, DefaultsFalseAndIsWrittenOnlyWhenTrue) {
+  const FusionConfig off = fusion_config_from_yaml("variant: extended\n", "f.yaml");
+  EXPECT_FALSE(off.extended.standstill_gate.train_on_gated);
+  EXPECT_EQ(dump_json(fusion_config_to_json(off)).find("train_on_gated"), std::string::npos);
+  const FusionConfig on = fusion_config_from_yaml(
+      "variant: extended\nextended:\n  standstill_gate:\n    train_on_gated: true\n", "f.yaml");
+  EXPECT_TRUE(on.extended.standstill_gate.train_on_gated);
+  const std::string text = dump_json(fusion_config_to_json(on));
+  EXPECT_NE(text.find("\"steps\":1,\"train_on_gated\":true}"), std::string::npos);
+  EXPECT_TRUE(fusion_config_from_yaml(text, "x").extended.standstill_gate.train_on_gated);
+  const std::string bad = "variant: extended\nextended:\n  standstill_gate:\n    train_on_gated: 2\n";
+  EXPECT_THROW(fusion_config_from_yaml(bad, "f"), InputError);
+}
+
+TEST(TrainOnGated, RegimeWeightsCountTheGatedSamples) {
+  FusionDataset d;
+  d.targets.resize(12, 4);
+  d.regime = {0, 0, 0, 2};
+  d.gated = {0, 0, 0, 1};
+  // Gated left out: three cv in one regime, weight 1 each, the gated one 0.
+  const auto out = regime_weights(d, 1.0);
+  EXPECT_NEAR(out[0], 1.0, 1e-15);
+  EXPECT_EQ(out[3], 0.0);
+  // Gated counted: 4 / (2 * 3) and 4 / (2 * 1), as if nothing were gated.
+  const auto in = regime_weights(d, 1.0, true);
+  EXPECT_NEAR(in[0], 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR(in[3], 2.0, 1e-15);
+}
+
+// With only the gate on (no context blocks) the features are the paper's, so
+// training on the gated samples is the paper's training: same permutation,
+// same network, same epoch losses. Leaving them out (the default) differs.
+TEST(TrainOnGated, GateOnlyModelTrainsExactlyLikeThePaper) {
+  FusionConfig paper = test::small_fusion_config();
+  paper.epochs = 2;
+  FusionConfig gate = paper;
+  gate.variant = FusionVariant::kExtended;
+  gate.extended.leader.enabled = false;
+  gate.extended.map.enabled = false;
+  const PredictorConfig p;
+  const FeatureBuilder builder = make_feature_builder(p, gate);
+  auto data = [&](const char* name, int n, int seed) {
+    test::SyntheticSet set = test::make_synthetic_set(name, n, seed);
+    std::vector<const Trajectory*> baselines;
+    for (const auto& b : set.baselines) baselines.push_back(&b.most_probable());
+    return build_fusion_dataset(builder, set.samples, baselines, gate, name);
+  };
+  FusionDataset train = data("t", 300, 21), held = data("h", 100, 22);
+  FusionDataset paper_train = train, paper_held = held;
+  paper_train.gated.clear();
+  paper_held.gated.clear();
+  // Mark every fourth sample standing (the synthetic cars all move).
+  train.gated.assign(static_cast<std::size_t>(train.size()), 0);
+  for (std::size_t i = 0; i < train.gated.size(); i += 4) train.gated[i] = 1;
+  held.gated.assign(static_cast<std::size_t>(held.size()), 0);
+  const FusionModel ref = train_fusion(p, paper, paper_train, paper_held);
+  gate.extended.standstill_gate.train_on_gated = true;
+  const FusionModel on = train_fusion(p, gate, train, held);
+  gate.extended.standstill_gate.train_on_gated = false;
+  const FusionModel off = train_fusion(p, gate, train, held);
+  ASSERT_EQ(on.training.history.size(), 2u);
+  for (std::size_t e = 0; e < 2; ++e) {
+    EXPECT_EQ(on.training.history[e].loss, ref.training.history[e].loss);
+    EXPECT_NE(off.training.history[e].loss, ref.training.history[e].loss);
+  }
+  ASSERT_EQ(on.network.num_tensors(), ref.network.num_tensors());
+  for (int t = 0; t < ref.network.num_tensors(); ++t) {
+    EXPECT_TRUE((on.network.tensor(t) == ref.network.tensor(t)).all()) << "tensor " << t;
+  }
+  EXPECT_FALSE((off.network.tensor(0) == ref.network.tensor(0)).all());
+}
+
 TEST(ExtendedPipeline, StandingAgentGetsExactlyTheBaseline) {
   FusionPipeline pipeline(small_extended_model());
   std::vector<Point2> h(8, Point2(10.0, -2.0));
