@@ -162,6 +162,42 @@ def test_layout_and_format(trained):
     assert doc["features"]["length"] == 110
 
 
+def test_train_on_gated_changes_training_not_the_forward_pass(trained):
+    # extended.standstill_gate.train_on_gated (docs/fusion.md "Robustness"):
+    # the checkpoint records it, the standing cars still get exactly C_0 and
+    # the numpy forward pass (which ignores the key) still matches `fuse`.
+    d, paths, model, _ = trained
+    config = d / "fusion_tog.yaml"
+    config.write_text("variant: extended\nextended:\n  regime_balance: 0.5\n  map: {enabled: true}\n"
+                      "  standstill_gate: {train_on_gated: true}\n"
+                      "network:\n  hidden: [16, 8]\n"
+                      "training:\n  epochs: 3\n  batch_size: 32\n")
+    tog, fused = d / "model_tog.json", d / "fused_tog.jsonl"
+    r = run("train-fusion", "--train", paths["train"], "--heldout", paths["heldout"],
+            "--baseline", paths["baseline"], "--config", str(config), "--out", str(tog), "--quiet")
+    assert r.returncode == 0, r.stderr
+    r = run("fuse", "--model", str(tog), "--samples", paths["heldout"], "--baseline",
+            paths["baseline"], "--out", str(fused), "--quiet")
+    assert r.returncode == 0, r.stderr
+    doc = ext.load_checkpoint(str(tog))
+    assert doc["config"]["fusion"]["extended"]["standstill_gate"]["train_on_gated"] is True
+    assert "train_on_gated" not in json.dumps(ext.load_checkpoint(str(model))["config"])
+    # The standing cars were trained on, so the networks differ.
+    assert doc["network"] != ext.load_checkpoint(str(model))["network"]
+    samples = {s["id"]: s for s in read_jsonl(paths["heldout"])}
+    baselines = {p["id"]: p for p in read_jsonl(paths["baseline"])}
+    standing = 0
+    for rec in read_jsonl(str(fused)):
+        s = samples[rec["id"]]
+        w, y = ext.fuse(doc, s, ref.most_probable(baselines[rec["id"]]))
+        assert np.max(np.abs(w - np.array(rec["weights"]))) < 1e-9
+        assert np.max(np.abs(y - np.array(rec["fused"]))) < 1e-9
+        if s["regime"] == "stationary":
+            standing += 1
+            assert rec["weights"] == [1.0, 0.0, 0.0, 0.0, 0.0, 0.0] and rec["fused"] == rec["baseline"]
+    assert standing == 10
+
+
 def test_unknown_format_is_refused_with_exit_2(trained):
     d, paths, model, _ = trained
     text = open(str(model)).read().replace("trajfuse.fusion-checkpoint/2", "trajfuse.fusion-checkpoint/3", 1)
