@@ -75,12 +75,12 @@ families:
     quick_levels: [-4, -2, -1]
   ramp_merge:
     scenario: ../scenarios/stress_ramp_merge.yaml
-    description: "A car from the on-ramp, accelerating all along, changes into the ego's lane 20 m ahead of it; the gentler its acceleration, the faster the ego closes on it."
-    parameter: stressors.ego_events.0.merge_accel
-    label: "merger's acceleration (m/s^2)"
-    range: [0.1, 6]
-    levels: [3, 2, 1.5, 1, 0.5, 0.25]
-    quick_levels: [3, 1, 0.25]
+    description: "A slow car from the on-ramp (6 m/s) drifts into the ego's lane over 5 s, its lateral speed building up for 2.5 s; the smaller the gap at which it crosses the lane line, the less of its drift is in its history when the ego must brake."
+    parameter: stressors.ego_events.0.gap
+    label: "gap ahead of the ego when the merger crosses the lane line (m)"
+    range: [0, 40]
+    levels: [10, 6, 4.5, 3, 1.5, 0]
+    quick_levels: [10, 4.5, 0]
 quick:                       # --quick: a first look in under 2 minutes
   seeds: [1, 2]
   variants: [cv, ekf_mean, fused, oracle]

@@ -129,6 +129,10 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
           }
           break;
         case Phase::cutting:
+          if (e.event.kind == "ramp_merge") {  // its drift is placed anew every step (moveToXY)
+            Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
+            break;
+          }
           // The lane-change request lives in the vehicle's TraCI influencer,
           // which the state file does not carry: issue it again.
           Vehicle::setLaneChangeMode(e.id, kLaneChangeModeCutIn);
@@ -142,7 +146,10 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
           Vehicle::setSpeedMode(e.id, kSpeedModeNoDecelLimit);
           break;
         case Phase::running:
-          if (e.event.kind == "pull_out") {
+          if (e.event.kind == "ramp_merge") {  // in the ego's lane after its drift, still accelerating
+            Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
+            Vehicle::setSpeedMode(e.id, kSpeedModeNoAccelLimit);
+          } else if (e.event.kind == "pull_out") {
             Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay & ~2);  // pulling out across (accel limit lifted)
           } else {
             Vehicle::setSpeedMode(e.id, e.event.kind == "turn_across" ? kSpeedModeIgnoreRightOfWay

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "formats/time_ms.hpp"
 #include "sim/lane_graph.hpp"
@@ -25,13 +26,8 @@ using libsumo::Vehicle;
 constexpr double kTurnApproachDecel = 2.0;
 // A turner or merger is released to SUMO at the latest this long after it was added.
 constexpr std::int64_t kTurnMergeHoldMs = 15000;
-// A merger is scripted this long after its lane change began.
+// A merger is scripted this long after its drift into the ego's lane ended.
 constexpr std::int64_t kMergeChangeHoldMs = 5000;
-// m before the acceleration lane's end a merger changes lanes whatever the
-// gap: before SUMO starts braking it for the lane's end (from about v^2 / (2
-// b) = 100 m at 30 m/s and the car's 4.5 m/s^2; measured with 60 m: a
-// merger at 30 m/s braked to 17 m/s before its change, seed 7).
-constexpr double kMergeLaneEndRoom = 130.0;
 // Speed mode of a merger: safe speed and max deceleration kept, its type's
 // acceleration limit lifted (kSpeedModeNoAccelLimit), as for pull_out.
 constexpr int kMergerSpeedMode = kSpeedModeNoAccelLimit;
@@ -76,6 +72,53 @@ bool crossing_point(const std::string& ego_lane, const std::string& other_lane, 
 
 // m behind its stop line (the end of its approach) a pull-out stands.
 constexpr double kPullAcrossStandBack = 0.5;
+
+// The drift of a ramp merger from the acceleration lane's centre (0) to the
+// ego's lane centre (1) over its duration, u = elapsed / duration in [0, 1]:
+// a constant lateral acceleration over the first half, the same deceleration
+// over the second (2u^2, then 1 - 2(1-u)^2). Its lateral speed and heading
+// build up linearly for half the drift (a constant yaw rate, what the EKF's
+// turn modes extrapolate) and its centre crosses the lane line at u = 1/2.
+// (A minimum-jerk profile, whose yaw rate starts at zero, was measured too
+// and separated nothing: docs/stress.md "ramp_merge".) Returns the fraction
+// and (via dfdu) its slope.
+double drift_fraction(double u, double* dfdu) {
+  u = std::clamp(u, 0.0, 1.0);
+  if (u < 0.5) {
+    *dfdu = 4.0 * u;
+    return 2.0 * u * u;
+  }
+  *dfdu = 4.0 * (1.0 - u);
+  return 1.0 - 2.0 * (1.0 - u) * (1.0 - u);
+}
+
+// m travelled in `dt` s from speed v0 accelerating at a up to vmax.
+double ramp_distance(double v0, double a, double vmax, double dt) {
+  if (dt <= 0.0) return 0.0;
+  if (a <= 0.0 || v0 >= vmax) return v0 * dt;
+  const double t_cap = (vmax - v0) / a;
+  if (dt <= t_cap) return v0 * dt + 0.5 * a * dt * dt;
+  return v0 * t_cap + 0.5 * a * t_cap * t_cap + vmax * (dt - t_cap);
+}
+
+// A straight lane's frame: its start, unit direction and left normal.
+struct LaneFrame {
+  double x0 = 0, y0 = 0, dx = 1, dy = 0;
+  double along(double x, double y) const { return (x - x0) * dx + (y - y0) * dy; }
+  double left(double x, double y) const { return -(x - x0) * dy + (y - y0) * dx; }
+};
+LaneFrame lane_frame(const std::string& lane) {
+  const auto sh = libsumo::Lane::getShape(lane).value;
+  LaneFrame f;
+  f.x0 = sh.front().x;
+  f.y0 = sh.front().y;
+  const double l = std::hypot(sh.back().x - sh.front().x, sh.back().y - sh.front().y);
+  if (l > 0.0) {
+    f.dx = (sh.back().x - sh.front().x) / l;
+    f.dy = (sh.back().y - sh.front().y) / l;
+  }
+  return f;
+}
 
 }  // namespace
 
@@ -150,17 +193,26 @@ void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std:
 // 0), a car is added on the ramp (route[0]) accelerating at `merge_accel`,
 // placed to reach the end of the ramp at `merge_speed` `arrival_offset` s
 // after the ego reaches the end of its lane; it keeps accelerating (up to the
-// main road's limit) and, on the acceleration lane, changes into the ego's
-// lane once its rear is `gap` m ahead of the ego's front or kMergeLaneEndRoom m
-// before the acceleration lane ends. Its acceleration is in its history.
+// main road's limit). When it is on the acceleration lane its drift into the
+// ego's lane is scheduled once, from the ego's speed then (before anyone can
+// have reacted to it, so every variant and every oracle iteration meets the
+// same merger): its centre is to cross the lane line when its rear is `gap`
+// m ahead of an ego that keeps that speed, after half of the drift's
+// `lane_change_duration` s. The drift is scripted (moveToXY every step,
+// drift_fraction): its lateral speed and heading build up over the first
+// half, so the larger `gap`, the more of it is in its history at the last
+// moment the ego can still brake for it. Then it keeps accelerating in the ego's lane for
+// kMergeChangeHoldMs before SUMO takes over (docs/stress.md "ramp_merge").
 void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms,
                                      std::int64_t step_ms) {
   const EgoEvent& ev = e.event;
   session.call(e.id, "scripting a merger from the on-ramp", [&] {
-    const auto accelerate = [&] {
-      const double elapsed = static_cast<double>(t_ms + step_ms - e.phase_ms) / 1000.0;
-      Vehicle::setSpeed(e.id, std::min(e.speed, e.start_speed + ev.merge_accel * elapsed));
+    // Its scripted speed at time t (ms): merge_accel from its departure, up to the limit.
+    const auto speed_at = [&](std::int64_t t) {
+      return std::min(e.speed, e.start_speed + ev.merge_accel * static_cast<double>(t - e.phase_ms) / 1000.0);
     };
+    // setSpeed commands the coming step, so aim at t + step.
+    const auto accelerate = [&] { Vehicle::setSpeed(e.id, speed_at(t_ms + step_ms)); };
     switch (e.phase) {
       case Phase::waiting: {
         double d_ego = 0.0;
@@ -195,26 +247,28 @@ void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::
           Vehicle::setSpeedMode(e.id, kMergerSpeedMode);
           if (ev.merge_accel > Vehicle::getAccel(e.id)) Vehicle::setAccel(e.id, ev.merge_accel);
         }
-        accelerate();
-        const std::string lane = Vehicle::getLaneID(e.id);
-        if (Vehicle::getRoadID(e.id) == ev.route[1] && Vehicle::getRoadID(ego_) == ev.route[1]) {
-          const double p = Vehicle::getLanePosition(e.id);
-          const double gap = p - Vehicle::getLength(e.id) - Vehicle::getLanePosition(ego_);
-          const bool lane_end = p >= libsumo::Lane::getLength(lane) - kMergeLaneEndRoom;
-          if (gap <= ev.gap || lane_end) {
-            e.target_lane = Vehicle::getLaneIndex(ego_);
-            Vehicle::setLaneChangeMode(e.id, kLaneChangeModeCutIn);
-            Vehicle::changeLane(e.id, e.target_lane, ev.lane_change_duration);
-            e.phase = Phase::cutting;
-            e.target_ms = t_ms;
-            return;
-          }
+        const std::string lane0 = ev.route[1] + "_0";
+        if (!e.drift_scheduled && Vehicle::getLaneID(e.id) == lane0) schedule_ramp_drift(e, t_ms, step_ms);
+        if (e.drift_scheduled && t_ms + step_ms >= e.target_ms) {
+          e.drift_s = Vehicle::getLanePosition(e.id) +
+                      ramp_distance(speed_at(t_ms), ev.merge_accel, e.speed, static_cast<double>(step_ms) / 1000.0);
+          e.target_ms = t_ms + step_ms;  // the drift's first position is the coming step's
+          e.phase = Phase::cutting;
+          move_ramp_drift(e, t_ms + step_ms);
+          return;
         }
+        accelerate();
         if (t_ms - e.phase_ms > kTurnMergeHoldMs) release(session, e);
         return;
       }
-      case Phase::cutting:
-        if (t_ms >= e.target_ms + kMergeChangeHoldMs) {
+      case Phase::cutting:  // the scripted drift
+        if (move_ramp_drift(e, t_ms + step_ms)) {
+          e.phase = Phase::running;
+          Vehicle::setSpeed(e.id, speed_at(t_ms + step_ms));
+        }
+        return;
+      case Phase::running:  // in the ego's lane, still accelerating
+        if (t_ms >= e.target_ms + to_ms(ev.lane_change_duration) + kMergeChangeHoldMs) {
           release(session, e);
           return;
         }
@@ -224,6 +278,56 @@ void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::
         return;
     }
   });
+}
+
+// When the merger (on the acceleration lane now) begins its drift: its rear
+// is to be `gap` m ahead of the ego's front, the ego keeping its speed now,
+// half the drift after it begins. Both speeds are the scripted ones (the
+// merger's: merge_accel up to the limit), stepped on the simulation's grid.
+void EgoEventEngine::schedule_ramp_drift(State& e, std::int64_t t_ms, std::int64_t step_ms) const {
+  const EgoEvent& ev = e.event;
+  const LaneFrame f = lane_frame(ev.route[1] + "_0");
+  const auto pe = Vehicle::getPosition(ego_);
+  const double s_ego = f.along(pe.x, pe.y), v_ego = Vehicle::getSpeed(ego_);
+  const double s_m = Vehicle::getLanePosition(e.id), len = Vehicle::getLength(e.id);
+  const double dt = static_cast<double>(step_ms) / 1000.0;
+  const double v_m = std::min(e.speed, e.start_speed + ev.merge_accel * static_cast<double>(t_ms - e.phase_ms) / 1000.0);
+  std::int64_t k = 0;
+  for (; k < 600; ++k) {  // 60 s at 0.1 s steps: the ego catches up long before
+    const double t = static_cast<double>(k) * dt;
+    if (s_m + ramp_distance(v_m, ev.merge_accel, e.speed, t) - len - (s_ego + v_ego * t) <= ev.gap) break;
+  }
+  const std::int64_t half = to_ms(0.5 * ev.lane_change_duration);
+  e.target_ms = std::max(t_ms + step_ms, t_ms + k * step_ms - half);
+  e.drift_scheduled = true;
+}
+
+// Places the drifting merger for time `t` (ms; the coming step): drift_s plus
+// what it has travelled since the drift began, drift_fraction of the way from
+// the acceleration lane's centre to the ego's lane's, heading along its
+// motion. Returns true once the drift is complete (it is in the ego's lane).
+bool EgoEventEngine::move_ramp_drift(const State& e, std::int64_t t) const {
+  const EgoEvent& ev = e.event;
+  const LaneFrame f0 = lane_frame(ev.route[1] + "_0");
+  const LaneFrame f1 = lane_frame(ev.route[1] + "_" + std::to_string(e.target_lane));
+  const double width = f0.left(f1.x0, f1.y0);  // between the two lane centres
+  const double el = static_cast<double>(t - e.target_ms) / 1000.0;
+  const double v0 = std::min(e.speed, e.start_speed + ev.merge_accel * static_cast<double>(e.target_ms - e.phase_ms) / 1000.0);
+  const double v = std::min(e.speed, v0 + ev.merge_accel * el);
+  const double s = e.drift_s + ramp_distance(v0, ev.merge_accel, e.speed, el);
+  double dfdu = 0.0;
+  const double frac = drift_fraction(el / ev.lane_change_duration, &dfdu);
+  const double lat = width * frac, v_lat = width * dfdu / ev.lane_change_duration;
+  const double x = f0.x0 + s * f0.dx - lat * f0.dy, y = f0.y0 + s * f0.dy + lat * f0.dx;
+  const double heading = std::atan2(f0.dy, f0.dx) + std::atan2(v_lat, std::max(v, 0.1));
+  const double compass = 90.0 - heading * 180.0 / std::numbers::pi;
+  const int lane = frac < 0.5 ? 0 : e.target_lane;
+  // keepRoute 3: matched on its route's edges, and (bit 1) placed exactly
+  // there, lateral offset included (without it a non-sublane SUMO puts it
+  // on the lane's centre). Its speed as SUMO reports it is the scripted one.
+  Vehicle::moveToXY(e.id, ev.route[1], lane, x, y, compass, 3);
+  Vehicle::setSpeed(e.id, v);
+  return el >= ev.lane_change_duration;
 }
 
 // pull_out with a route (pulling out across): triggered as a red-light

@@ -124,6 +124,10 @@ class EgoEventEngine {
     int target_lane = 0;
     std::int64_t target_ms = 0;  // pull_out: when its lane change began (across: when it starts to move)
     double start_speed = 0.0;    // red_light_runner, turn_across, ramp_merge: m/s it is added at
+    // ramp_merge: its drift into the ego's lane begins at target_ms (fixed
+    // once it is on the acceleration lane), from drift_s m along that lane.
+    double drift_s = 0.0;
+    bool drift_scheduled = false;
   };
   void step_cut_in(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void step_runner(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
@@ -132,6 +136,8 @@ class EgoEventEngine {
   void step_turn_across(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
   void step_pull_across(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
+  void schedule_ramp_drift(State& e, std::int64_t t_ms, std::int64_t step_ms) const;
+  bool move_ramp_drift(const State& e, std::int64_t t) const;
   void release(const SumoSession& session, State& e) const;
 
   std::vector<State> events_;

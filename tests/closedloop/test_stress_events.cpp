@@ -293,50 +293,91 @@ TEST(StressEvents, ATurnerAcrossTheEgosPathSlowsTurnsWithBuildingYawRateAndItsTi
   EXPECT_EQ(k.metrics.at("collisions").get<int>(), 0);
 }
 
-// ramp_merge: the merger accelerates at merge_accel all along (2 Hz rows:
-// 0.5 s x 1 m/s^2 = 0.5 m/s per row on the ramp and the acceleration lane),
-// reaches the acceleration lane at merge_speed (10 m/s) 4 s before the ego
-// reaches the end of its lane (arrival_offset -4; the ego, at its 31 m/s
-// before it sees the merger, enters the merge edge 4 s after it, +-0.5 s for
-// the 2 Hz rows), then changes into the ego's lane ahead of it. The gentler
-// the acceleration, the faster the ego closes on it: seed 1, cv survives 3
-// m/s^2 and not 0.5 (measured, docs/stress.md "Measured").
-TEST(StressEvents, AnOnRampMergerAcceleratesIntoTheEgosLaneAndItsAccelerationMovesTheOutcome) {
+// ramp_merge: the merger drifts from the acceleration lane's centre (y =
+// -4.8) to the ego's lane centre (y = -1.6), W = 3.2 m, over T = 5 s at a
+// constant lateral acceleration a = 4 W / T^2 = 0.512 m/s^2 for the first
+// half and -a for the second. By hand: its lateral speed v_lat = speed x
+// tan(heading) grows by a x 0.5 s = 0.256 m/s per 0.5 s row for 2.5 s and
+// then falls as fast (the heading SUMO records is the one scripted, the
+// speed the scripted 0.3 m/s^2 ramp); its front's lateral offset is a tau^2
+// / 2, then W - a (T - tau)^2 / 2, tau s after the drift began (t0 = the
+// first drift row's time minus its v_lat / a). Tolerances: 0.01 m/s and 0.02
+// m, the 4-decimal rounding of tracks.csv. The front crosses the lane line
+// (offset W / 2) when its rear is `gap` m ahead of an ego that kept its speed
+// from before the drift: the schedule steps 0.1 s, in which the ego closes
+// about 2.4 m, so the gap lies in [gap - 2.5, gap + 0.5]. Outcome (seed 1,
+// measured, docs/stress.md "Measured"): at gap 4.5 cv collides and ekf_mean,
+// whose turn modes extrapolate the heading's growth, does not; at 10 cv does
+// not; at 0 the oracle does not.
+TEST(StressEvents, AnOnRampMergerDriftsIntoTheEgosLaneWithABuildingLateralSpeedAndTheGapMovesTheOutcome) {
+  constexpr double kW = 3.2, kT = 5.0, kA = 4.0 * kW / (kT * kT), kHalfLength = 2.25;
   TempDir d;
-  const CliRun r = closed_loop(d, "stress_ramp_merge", 1, "cv", "--set stressors.ego_events.0.merge_accel=1");
+  const CliRun r = closed_loop(d, "stress_ramp_merge", 1, "cv", "--set stressors.ego_events.0.gap=10");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.metrics.at("ego_events").at("ramp_merge").get<int>(), 1);
+  EXPECT_EQ(r.metrics.at("collisions").get<int>(), 0);
   const auto rows = agent_rows(d.file("tracks.csv"), "ego_conflict_0");
-  ASSERT_GE(rows.size(), 4u);
-  int accelerating = 0;
-  double t_merge = -1;  // its first row on the merge edge
-  for (std::size_t i = 1; i < rows.size() && rows[i].lane != "merge_1"; ++i) {
-    if (std::abs(rows[i].speed - rows[i - 1].speed - 0.5) < 0.05) ++accelerating;
-    if (t_merge < 0 && rows[i].lane == "merge_0") {
-      t_merge = rows[i].t;
-      EXPECT_NEAR(rows[i].speed, 10.0, 0.6) << "reaches the acceleration lane at merge_speed";
+  std::vector<TrackRow> drift;  // rows on the merge edge with a heading: the drift
+  for (const auto& row : rows) {
+    if ((row.lane == "merge_0" || row.lane == "merge_1") && row.heading > 1e-4) drift.push_back(row);
+  }
+  ASSERT_GE(drift.size(), 9u) << "a 5 s drift is 9 or 10 rows 0.5 s apart";
+  EXPECT_LE(drift.size(), 10u);
+  const auto v_lat = [](const TrackRow& row) { return row.speed * std::tan(row.heading); };
+  const double t0 = drift[0].t - v_lat(drift[0]) / kA;
+  for (std::size_t i = 0; i < drift.size(); ++i) {
+    const TrackRow& row = drift[i];
+    const double tau = row.t - t0;
+    const double expect_v = tau <= kT / 2 ? kA * tau : kA * (kT - tau);
+    EXPECT_NEAR(v_lat(row), expect_v, 0.01) << "lateral speed at t = " << row.t;
+    const double offset = row.y + kHalfLength * std::sin(row.heading) + 4.8;  // the front's
+    const double expect_off = tau <= kT / 2 ? kA * tau * tau / 2 : kW - kA * (kT - tau) * (kT - tau) / 2;
+    EXPECT_NEAR(offset, expect_off, 0.02) << "lateral offset at t = " << row.t;
+    if (offset < kW / 2 - 0.1) {
+      EXPECT_EQ(row.lane, "merge_0") << row.t;
+    }
+    if (offset > kW / 2 + 0.1) {
+      EXPECT_EQ(row.lane, "merge_1") << row.t;
+    }
+    if (i > 0 && tau <= kT / 2) {
+      EXPECT_GT(row.heading, drift[i - 1].heading) << "the heading builds up";
     }
   }
-  EXPECT_GE(accelerating, 4) << "accelerates at 1 m/s^2 for 2 s or more before it changes lanes";
-  ASSERT_GT(t_merge, 0);
-  double t_ego = -1;
-  for (const auto& e : agent_rows(d.file("tracks.csv"), "ego")) {
-    if (e.lane == "merge_1") {
-      t_ego = e.t;
-      break;
+  // The crossing of the lane line, interpolated between the rows around it.
+  double t_x = -1, rear_x = 0;
+  for (std::size_t i = 1; i < drift.size(); ++i) {
+    const double o0 = drift[i - 1].y + kHalfLength * std::sin(drift[i - 1].heading) + 4.8;
+    const double o1 = drift[i].y + kHalfLength * std::sin(drift[i].heading) + 4.8;
+    if (o0 < kW / 2 && o1 >= kW / 2) {
+      const double f = (kW / 2 - o0) / (o1 - o0);
+      t_x = drift[i - 1].t + f * (drift[i].t - drift[i - 1].t);
+      const double x0 = drift[i - 1].x + kHalfLength * std::cos(drift[i - 1].heading);
+      const double x1 = drift[i].x + kHalfLength * std::cos(drift[i].heading);
+      rear_x = x0 + f * (x1 - x0) - 2 * kHalfLength;
     }
   }
-  EXPECT_NEAR(t_ego - t_merge, 4.0, 0.75);
-  EXPECT_GE(ticks_ahead_in_ego_lane(d.file("tracks.csv")), 2);  // then in the ego's lane, ahead of it
+  ASSERT_GT(t_x, 0);
+  const TrackRow* before = nullptr;  // the ego's last row before the drift began
+  const auto ego_rows = agent_rows(d.file("tracks.csv"), "ego");
+  for (const auto& e : ego_rows) {
+    if (e.t <= t0) before = &e;
+  }
+  ASSERT_NE(before, nullptr);
+  const double gap = rear_x - (before->x + kHalfLength + before->speed * (t_x - before->t));
+  EXPECT_GE(gap, 10.0 - 2.5);
+  EXPECT_LE(gap, 10.0 + 0.5);
 
-  TempDir easy, hard;
-  const CliRun e = closed_loop(easy, "stress_ramp_merge", 1, "cv", "--set stressors.ego_events.0.merge_accel=3");
-  const CliRun h = closed_loop(hard, "stress_ramp_merge", 1, "cv", "--set stressors.ego_events.0.merge_accel=0.5");
-  ASSERT_EQ(e.exit_code, 0) << e.err;
-  ASSERT_EQ(h.exit_code, 0) << h.err;
-  EXPECT_EQ(e.metrics.at("collisions").get<int>(), 0);
-  EXPECT_GE(ticks_ahead_in_ego_lane(easy.file("tracks.csv")), 2);  // the easy level had its merge too
-  EXPECT_GE(h.metrics.at("collisions").get<int>(), 1);
+  TempDir c45, k45, o0;
+  const CliRun c = closed_loop(c45, "stress_ramp_merge", 1, "cv", "--set stressors.ego_events.0.gap=4.5");
+  const CliRun k = closed_loop(k45, "stress_ramp_merge", 1, "ekf_mean", "--set stressors.ego_events.0.gap=4.5");
+  const CliRun o = closed_loop(o0, "stress_ramp_merge", 1, "oracle", "--set stressors.ego_events.0.gap=0 --oracle-iterations 4");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_GE(c.metrics.at("collisions").get<int>(), 1);
+  EXPECT_EQ(k.metrics.at("collisions").get<int>(), 0);
+  EXPECT_EQ(o.metrics.at("collisions").get<int>(), 0);
+  EXPECT_GE(ticks_ahead_in_ego_lane(o0.file("tracks.csv")), 2);  // the oracle's run had its merge too
 }
 
 }  // namespace
