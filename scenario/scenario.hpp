@@ -257,9 +257,12 @@ struct EgoEvent {
   // edge), a car is added on `route` (first edge: the ramp), placed to
   // reach the end of the ramp at `merge_speed` m/s `arrival_offset` s after
   // the ego reaches the end of its lane, accelerating at `merge_accel`
-  // m/s^2 all along (up to the main road's limit); on the acceleration lane
-  // it changes into the ego's lane once its rear is `gap` m ahead of the
-  // ego's front (or 130 m before the lane ends), still accelerating.
+  // m/s^2 all along (up to the main road's limit). On the acceleration lane
+  // it drifts into the ego's lane, scripted, over `lane_change_duration` s
+  // at a constant lateral acceleration for the first half and the same
+  // deceleration for the second, timed so that its centre crosses the lane
+  // line when its rear is `gap` m ahead of the ego's front (at the ego's
+  // speed when the drift is scheduled), still accelerating.
   double merge_speed = 10.0;
   double merge_accel = 1.5;
 };

@@ -317,9 +317,13 @@ TEST(StressEvents, AnOnRampMergerDriftsIntoTheEgosLaneWithABuildingLateralSpeedA
   EXPECT_EQ(r.metrics.at("ego_events").at("ramp_merge").get<int>(), 1);
   EXPECT_EQ(r.metrics.at("collisions").get<int>(), 0);
   const auto rows = agent_rows(d.file("tracks.csv"), "ego_conflict_0");
-  std::vector<TrackRow> drift;  // rows on the merge edge with a heading: the drift
+  // The drift: rows with a heading once it drove straight along the
+  // acceleration lane (its first rows there still carry the ramp's angle).
+  std::vector<TrackRow> drift;
+  bool straight = false;
   for (const auto& row : rows) {
-    if ((row.lane == "merge_0" || row.lane == "merge_1") && row.heading > 1e-4) drift.push_back(row);
+    if (row.lane == "merge_0" && std::abs(row.heading) < 1e-4) straight = true;
+    if (straight && (row.lane == "merge_0" || row.lane == "merge_1") && row.heading > 1e-4) drift.push_back(row);
   }
   ASSERT_GE(drift.size(), 9u) << "a 5 s drift is 9 or 10 rows 0.5 s apart";
   EXPECT_LE(drift.size(), 10u);

@@ -127,11 +127,13 @@ TEST(ScenarioOverrides, TurnAcrossAndRampMergeKeysAreChecked) {
   EXPECT_THROW(load_scenario_with_overrides(turn, {parse_override("stressors.ego_events.0.route=[r1c2-r1c1]")}),
                InputError);
   const std::string merge = source_dir() + "/scenarios/stress_ramp_merge.yaml";
-  const Scenario m = load_scenario_with_overrides(merge, {parse_override("stressors.ego_events.0.merge_accel=1.5")});
+  const Scenario m = load_scenario_with_overrides(merge, {parse_override("stressors.ego_events.0.gap=4.5")});
   EXPECT_EQ(m.stressors.ego_events[0].kind, "ramp_merge");
-  EXPECT_EQ(m.stressors.ego_events[0].merge_accel, 1.5);
-  EXPECT_EQ(m.stressors.ego_events[0].merge_speed, 10.0);
-  EXPECT_EQ(m.stressors.ego_events[0].gap, 20.0);
+  EXPECT_EQ(m.stressors.ego_events[0].gap, 4.5);  // the family's difficulty key
+  EXPECT_EQ(m.stressors.ego_events[0].merge_accel, 0.3);
+  EXPECT_EQ(m.stressors.ego_events[0].merge_speed, 6.0);
+  EXPECT_EQ(m.stressors.ego_events[0].lane_change_duration, 5.0);  // the drift's duration
+  EXPECT_THROW(load_scenario_with_overrides(merge, {parse_override("stressors.ego_events.0.gap=-1")}), InputError);
   EXPECT_THROW(load_scenario_with_overrides(merge, {parse_override("stressors.ego_events.0.merge_accel=0")}), InputError);
   EXPECT_THROW(load_scenario_with_overrides(merge, {parse_override("stressors.ego_events.0.merge_speed=31")}),
                InputError);
