@@ -194,15 +194,17 @@ void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std:
 // placed to reach the end of the ramp at `merge_speed` `arrival_offset` s
 // after the ego reaches the end of its lane; it keeps accelerating (up to the
 // main road's limit). When it is on the acceleration lane its drift into the
-// ego's lane is scheduled once, from the ego's speed then (before anyone can
-// have reacted to it, so every variant and every oracle iteration meets the
-// same merger): its centre is to cross the lane line when its rear is `gap`
-// m ahead of an ego that keeps that speed, after half of the drift's
-// `lane_change_duration` s. The drift is scripted (moveToXY every step,
-// drift_fraction): its lateral speed and heading build up over the first
-// half, so the larger `gap`, the more of it is in its history at the last
-// moment the ego can still brake for it. Then it keeps accelerating in the ego's lane for
-// kMergeChangeHoldMs before SUMO takes over (docs/stress.md "ramp_merge").
+// ego's lane is scheduled once, from the ego's speed then (no history-based
+// predictor can have reacted to the car yet, and the drift itself is open
+// loop, so every variant meets the same merger; the oracle's fixed point
+// was exact on the measured runs, docs/stress.md): its centre is to cross
+// the lane line when its rear is `gap` m ahead of an ego that keeps that
+// speed, after half of the drift's `lane_change_duration` s. The drift is
+// scripted (moveToXY every step, drift_fraction): its lateral speed and
+// heading build up over the first half, so the larger `gap`, the more of it
+// is in its history at the last moment the ego can still brake for it.
+// Then it keeps accelerating in the ego's lane for kMergeChangeHoldMs
+// before SUMO takes over (docs/stress.md "ramp_merge").
 void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms,
                                      std::int64_t step_ms) {
   const EgoEvent& ev = e.event;
