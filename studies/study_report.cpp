@@ -279,7 +279,8 @@ void add_transfer_section(const StudyConfig& c, const std::string& out_dir, Stud
       "Each frozen predictor fused with the EKF candidates by fusion models trained with seeds " +
       join_seeds(c.transfer.seeds) + " on the run's training split (checkpoint chosen on the held-out one); "
       "reduction = 1 - fused / predictor on the evaluation seeds, mean +- sample std over the seeds. "
-      "minADE_k rows fuse every mode of the predictor (K-mode fusion). Per seed: transfer/transfer.json."));
+      "minADE_k rows fuse every mode of the predictor (K-mode fusion), or as the row's mode policy says "
+      "(docs/fusion.md \"Mode policies\"). Per seed: transfer/transfer.json."));
   Block t = make_table({"predictor", "kind", "metric", "predictor ADE", "fused ADE", "ADE reduction",
                         "predictor FDE", "fused FDE", "FDE reduction", "seeds"});
   auto pm = [](const MeanStd& m) {

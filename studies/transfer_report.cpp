@@ -104,6 +104,7 @@ std::vector<TransferRow> read_transfer_rows(const StudyConfig& c, const std::str
       row.predictor = p.predictor;
       const std::string k = std::to_string(p.top_k);
       row.metric = p.top_k == 1 ? "ADE / FDE" : "minADE_" + k + " / minFDE_" + k;
+      if (p.top_k > 1 && p.mode_policy != "all") row.metric += ", mode policy " + p.mode_policy;
       for (const std::int64_t seed : c.transfer.seeds) {
         const fs::path file = fs::path(s.evaluation(seed)) / "metrics.json";
         if (!fs::exists(file)) {

@@ -161,6 +161,15 @@ TEST(TransferReport, MeanAndSampleStdByHand) {
   EXPECT_TRUE(std::isnan(mean_std({NAN}).mean));
 }
 
+TEST(TransferReport, AKModeRowNamesItsModePolicyUnlessItFusesEveryMode) {
+  TempDir dir;
+  const StudyConfig c = study_config_from_yaml(
+      "transfer:\n  predictors:\n    - {name: d5, predictor: context_net, top_k: 5, mode_policy: diverse}\n", "r.yaml");
+  const auto rows = read_transfer_rows(c, dir.path().string());  // no evaluation yet: the row, without numbers
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].metric, "minADE_5 / minFDE_5, mode policy diverse");
+}
+
 TEST(TransferReport, RowsReadTableOneForTopOneAndTheKModeComparisonForTopK) {
   TempDir dir;
   StudyConfig c = study_config_from_yaml(
