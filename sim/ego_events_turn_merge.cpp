@@ -44,6 +44,19 @@ double ego_time_to_lane_end(const std::string& ego, double max_distance, double*
   return d / v;
 }
 
+// The trigger of the cars that cross the ego's path at a junction (turn_across,
+// pull_out across): the ego within `max_distance` of its lane's end at a fair
+// speed (ego_time_to_lane_end) and with the way, i.e. green or no signal (a
+// crossing car is scripted to take a way it owes). Its time to the lane's end,
+// or < 0 while not triggered.
+double ego_time_to_crossing(const std::string& ego, double max_distance, double* distance) {
+  const double t = ego_time_to_lane_end(ego, max_distance, distance);
+  if (t < 0.0) return t;
+  const auto tls = Vehicle::getNextTLS(ego);
+  if (!tls.empty() && tls.front().state != 'G' && tls.front().state != 'g') return -1.0;
+  return t;
+}
+
 // Where the ego's path and a crossing car's path meet: both continue the last
 // segment of their lane straight across the junction. Returns false unless
 // the lines cross ahead of both lane ends within 40 m; else the distances
@@ -138,11 +151,9 @@ void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std:
     switch (e.phase) {
       case Phase::waiting: {
         double d_ego = 0.0;
-        const double t_ego = ego_time_to_lane_end(ego_, ev.trigger_distance, &d_ego);
-        if (t_ego < 0.0) return;
-        const auto tls = Vehicle::getNextTLS(ego_);
         // With a signal the ego must have green (the turner's green is then permissive: it owes the ego the way).
-        if (!tls.empty() && tls.front().state != 'G' && tls.front().state != 'g') return;
+        const double t_ego = ego_time_to_crossing(ego_, ev.trigger_distance, &d_ego);
+        if (t_ego < 0.0) return;
         const std::string approach = ev.route.front() + "_0";
         const auto ego_end = libsumo::Lane::getShape(Vehicle::getLaneID(ego_)).value.back();
         const auto turner_end = libsumo::Lane::getShape(approach).value.back();
@@ -351,10 +362,7 @@ void EgoEventEngine::step_pull_across(const SumoSession& session, State& e, std:
     switch (e.phase) {
       case Phase::waiting: {
         double d_ego = 0.0;
-        const double t_ego = ego_time_to_lane_end(ego_, ev.trigger_distance, &d_ego);
-        if (t_ego < 0.0) return;
-        const auto tls = Vehicle::getNextTLS(ego_);
-        if (!tls.empty() && tls.front().state != 'G' && tls.front().state != 'g') return;
+        if (ego_time_to_crossing(ego_, ev.trigger_distance, &d_ego) < 0.0) return;
         const std::string approach = ev.route.front() + "_0";
         double to_path_ego = 0.0, to_path = 0.0;
         if (!crossing_point(Vehicle::getLaneID(ego_), approach, &to_path_ego, &to_path)) return;
