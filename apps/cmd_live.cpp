@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,8 @@ struct LiveOptions : ScenarioOptions {
   bool has_radius = false;
   std::string state_read = "getters";
   std::string pipeline = "off";
-  double sumo_step_length = 0.0, action_step_length = 0.0;  // 0: not given
-  int sumo_threads = 0;
+  std::optional<double> sumo_step_length, action_step_length;  // not given: the sim config's, every step
+  std::optional<int> sumo_threads;
   std::string cache_dir;
   bool quiet = false;
 };
@@ -72,19 +73,29 @@ int run_live_command(const LiveOptions& opt) {
   req.pipeline = opt.pipeline == "on";
   // SUMO's stepping cost (bench/README.md, "Real time at 5,000 vehicles"):
   // each a trade of SUMO's fidelity for speed, none on by default.
-  if (opt.sumo_step_length > 0) req.sim.step_length = opt.sumo_step_length;
-  if (opt.action_step_length > 0) {
+  if (opt.sumo_step_length) {
+    // The sim config's own rules (positive, whole milliseconds, dividing the recording period).
+    req.sim.step_length = *opt.sumo_step_length;
+    req.sim.validate("--sumo-step-length");
+  }
+  if (opt.action_step_length) {
     // SUMO would round a non-multiple to one, with only a warning in sumo.log.
-    const double steps = opt.action_step_length / req.sim.step_length;
-    if (std::round(steps) < 1 || std::abs(steps - std::round(steps)) > 1e-6) {
-      throw InputError("--action-step-length: " + std::to_string(opt.action_step_length) +
-                       " s is not a whole number of SUMO steps (" + std::to_string(req.sim.step_length) + " s)");
+    const double a = *opt.action_step_length;
+    const double steps = a / req.sim.step_length;
+    if (!(steps >= 1.0 - 1e-9 && steps <= 1e6) || std::abs(steps - std::round(steps)) > 1e-6) {
+      char what[160];
+      std::snprintf(what, sizeof what, "--action-step-length: %g s is not a whole number (1 to 1e6) of SUMO steps (%g s)",
+                    a, req.sim.step_length);
+      throw InputError(what);
     }
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", opt.action_step_length);
+    std::snprintf(buf, sizeof buf, "%.6g", a);
     req.sumo_args.insert(req.sumo_args.end(), {"--default.action-step-length", buf});
   }
-  if (opt.sumo_threads > 0) req.sumo_args.insert(req.sumo_args.end(), {"--threads", std::to_string(opt.sumo_threads)});
+  if (opt.sumo_threads) {
+    if (*opt.sumo_threads < 1) throw InputError("--sumo-threads: must be at least 1");
+    req.sumo_args.insert(req.sumo_args.end(), {"--threads", std::to_string(*opt.sumo_threads)});
+  }
   req.seed = static_cast<std::uint64_t>(opt.seed);
   req.out_dir = opt.out;
   req.cache_dir = opt.cache_dir;
@@ -141,13 +152,10 @@ void add_live_command(CLI::App& app, CommandSet& commands) {
                   "second core); off (default): one thread; the same outputs")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--sumo-step-length", opt->sumo_step_length,
-                  "s, SUMO's step (default: the sim config's, 0.1); 0.5 = one step per tick, cheaper, coarser driving")
-      ->check(CLI::PositiveNumber);
+                  "s, SUMO's step (default: the sim config's, 0.1); 0.5 = one step per tick, cheaper, coarser driving");
   sub->add_option("--action-step-length", opt->action_step_length,
-                  "s, SUMO's --default.action-step-length: how often drivers decide (default: every step)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--sumo-threads", opt->sumo_threads, "SUMO's --threads (default: SUMO's, 1)")
-      ->check(CLI::PositiveNumber);
+                  "s, SUMO's --default.action-step-length: how often drivers decide (default: every step)");
+  sub->add_option("--sumo-threads", opt->sumo_threads, "SUMO's --threads (default: SUMO's, 1)");
   sub->add_option("--cache-dir", opt->cache_dir,
                   "where compiled scenarios are kept (default: $TRAJFUSE_CACHE_DIR or ~/.cache/trajfuse)");
   sub->add_flag("--quiet", opt->quiet, "no progress or summary line");

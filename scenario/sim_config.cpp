@@ -44,7 +44,10 @@ void SimConfig::validate(const std::string& where) const {
   };
   const auto step_ms = to_ms(step_length);
   const auto period_ms = to_ms(record_period);
-  if (period_ms % step_ms != 0) bad("recording.period", "must be a whole number of SUMO steps");
+  // A step longer than the period is no divisor of it (and its milliseconds might not fit the integer).
+  if (step_length > record_period || period_ms % step_ms != 0) {
+    bad("recording.period", "must be a whole number of SUMO steps");
+  }
   windows.validate(where);
   if (to_ms(windows.dt) % period_ms != 0) bad("windows.dt", "must be a whole number of recording periods");
   if (to_ms(windows.stride) % period_ms != 0) bad("windows.stride", "must be a whole number of recording periods");

@@ -169,6 +169,17 @@ TEST(LiveCli, BadInputIsExit2AndLeavesNoOutputOrKeepsTheEarlierOne) {
   EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --sumo-step-length 0.3 --out " + out).exit_code, 2);
   EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --action-step-length 0.25 --out " + out).exit_code, 2);
   EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --sumo-threads 0 --out " + out).exit_code, 2);
+  // Values that are no length at all, each one line naming its option (nan used to run on the default step).
+  for (const std::string bad : {"--sumo-step-length nan", "--sumo-step-length inf", "--sumo-step-length 1e308",
+                                "--sumo-step-length 0", "--sumo-step-length -0.5", "--action-step-length nan",
+                                "--action-step-length 1e308", "--action-step-length 0", "--sumo-threads -2"}) {
+    const auto r2 = live(highway() + " --seed 1 --predictor cv " + bad + " --out " + out);
+    EXPECT_EQ(r2.exit_code, 2) << bad;
+    const std::string flag = bad.substr(0, bad.find(' '));
+    EXPECT_NE(r2.err.find(flag), std::string::npos) << bad << ": " << r2.err;
+    EXPECT_EQ(std::count(r2.err.begin(), r2.err.end(), '\n'), 1) << bad << ": " << r2.err;
+    EXPECT_LT(r2.err.size(), 300u) << bad << ": " << r2.err;
+  }
   EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --pipeline maybe --out " + out).exit_code, 2);
   EXPECT_EQ(read_file(out + "/summary.json"), "old\n");
 }
