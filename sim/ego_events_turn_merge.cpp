@@ -1,21 +1,21 @@
-// Three scripted conflicts of the stress families (docs/scenarios.md "Scripted
-// conflicts", docs/stress.md): a car turning across the ego's path at a
-// junction (turn_across), an accelerating merger from an on-ramp
-// (ramp_merge) and a car pulling out across the ego's path from standstill
-// (pull_out with a route). Apart from ego_events.cpp to keep both files small; the
-// state machine and its phases are the same (sim/stressors.hpp).
+// Four scripted conflicts of sim/ego_event_script.hpp (docs/scenarios.md
+// "Scripted conflicts", docs/stress.md): a car running its red light across
+// the ego's path (red_light_runner), a car turning across the ego's path at
+// a junction (turn_across), a car pulling out across the ego's path from
+// standstill (pull_out with a route) and an accelerating merger from an
+// on-ramp (ramp_merge). Only what is their own; the phases, holds and
+// release are the driver's (sim/ego_events.cpp).
 #include <libsumo/libsumo.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 #include "formats/time_ms.hpp"
 #include "sim/lane_graph.hpp"
 #include "sim/stressors.hpp"
 
-namespace trajfuse::sim {
+namespace trajfuse::sim::ego_script {
 
 namespace {
 
@@ -24,6 +24,8 @@ using libsumo::Vehicle;
 // m/s^2 a turner slows at from the street's speed to its turning speed:
 // a gentle braking, so that the slowing is in its history before the turn.
 constexpr double kTurnApproachDecel = 2.0;
+// A red-light runner holds its speed this long, well past the junction.
+constexpr std::int64_t kRunnerHoldMs = 15000;
 // A turner or merger is released to SUMO at the latest this long after it was added.
 constexpr std::int64_t kTurnMergeHoldMs = 15000;
 // A merger is scripted this long after its drift into the ego's lane ended.
@@ -55,6 +57,14 @@ double ego_time_to_crossing(const std::string& ego, double max_distance, double*
   const auto tls = Vehicle::getNextTLS(ego);
   if (!tls.empty() && tls.front().state != 'G' && tls.front().state != 'g') return -1.0;
   return t;
+}
+
+// Whether the ego's lane ends at the junction the crossing car's approach
+// leads into (the lane ends meet there).
+bool ends_meet(const std::string& ego, const std::string& approach) {
+  const auto ego_end = libsumo::Lane::getShape(Vehicle::getLaneID(ego)).value.back();
+  const auto other_end = libsumo::Lane::getShape(approach).value.back();
+  return std::hypot(ego_end.x - other_end.x, ego_end.y - other_end.y) <= 30.0;
 }
 
 // Where the ego's path and a crossing car's path meet: both continue the last
@@ -133,7 +143,48 @@ LaneFrame lane_frame(const std::string& lane) {
   return f;
 }
 
-}  // namespace
+// A runner ignores red lights and right of way; one that accelerates
+// (runner_accel) also its type's acceleration limit (bit 1 cleared).
+int runner_speed_mode(const EgoEvent& ev) {
+  return ev.runner_accel > 0.0 ? (kSpeedModeIgnoreRightOfWay & ~2) : kSpeedModeIgnoreRightOfWay;
+}
+
+// red_light_runner: once the ego, with green and at a fair speed
+// (ego_time_to_lane_end), is `trigger_distance` m from the end of its lane
+// at the junction the runner's approach (route[0]) leads into, the runner is
+// added placed to reach the end of its approach `arrival_offset` s after the
+// ego reaches the end of its lane, at `runner_speed` (default: the
+// approach's limit); with `runner_accel` it reaches it at the same moment
+// and speed accelerating at that rate from a lower one. It ignores red
+// lights and right of way for kRunnerHoldMs.
+Trigger runner_trigger(const Step& s, State& e, Insertion& in) {
+  const EgoEvent& ev = e.event;
+  double d_ego = 0.0;
+  const double t_ego = ego_time_to_lane_end(s.ego, ev.trigger_distance, &d_ego);
+  if (t_ego < 0.0) return Trigger::wait;
+  const auto tls = Vehicle::getNextTLS(s.ego);
+  if (tls.empty() || (tls.front().state != 'G' && tls.front().state != 'g')) return Trigger::wait;  // a red to run
+  const std::string approach = ev.route.front() + "_0";
+  if (!ends_meet(s.ego, approach)) return Trigger::wait;
+  // Arrive at the end of the crossing approach when the ego reaches the end of its lane.
+  const double length = libsumo::Lane::getLength(approach);
+  const double v = ev.runner_speed > 0.0 ? ev.runner_speed : libsumo::Lane::getMaxSpeed(approach);
+  const double arrive = t_ego + ev.arrival_offset;
+  // With runner_accel it reaches v at the same moment, having accelerated from v0.
+  const double v0 = ev.runner_accel > 0.0 ? std::max(0.0, v - ev.runner_accel * std::max(arrive, 0.0)) : v;
+  const double t_acc = ev.runner_accel > 0.0 ? (v - v0) / ev.runner_accel : 0.0;
+  const double travel = v0 * t_acc + 0.5 * ev.runner_accel * t_acc * t_acc + v * (arrive - t_acc);
+  in.route = ev.route;
+  in.pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
+  in.speed = v0;
+  e.speed = v;
+  e.start_speed = v0;
+  return Trigger::insert;
+}
+
+void runner_drive(const Step& s, State& e) {
+  Vehicle::setSpeed(e.id, std::min(e.speed, e.start_speed + e.event.runner_accel * s.ahead_s(e.phase_ms)));
+}
 
 // turn_across: triggered as a red-light runner (the ego with green,
 // `trigger_distance` m from the end of its lane, and that lane ending at the
@@ -142,61 +193,70 @@ LaneFrame lane_frame(const std::string& lane) {
 // street's speed to `turn_speed`, reaches the end of its approach
 // `arrival_offset` s after the ego reaches the end of its lane and turns
 // across the ego's lane along SUMO's internal lane, at `turn_speed`, ignoring
-// the right of way it owes the ego. Its slowing and its yaw rate building up
-// along the turn are in its history before it is in the ego's lane.
-void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std::int64_t t_ms,
-                                      std::int64_t step_ms) {
+// the right of way it owes the ego; released once on the edge it turned
+// into (past the ego's lane), or after kTurnMergeHoldMs. Its slowing and its
+// yaw rate building up along the turn are in its history before it is in
+// the ego's lane.
+Trigger turn_across_trigger(const Step& s, State& e, Insertion& in) {
   const EgoEvent& ev = e.event;
-  session.call(e.id, "scripting a car turning across the ego's path", [&] {
-    switch (e.phase) {
-      case Phase::waiting: {
-        double d_ego = 0.0;
-        // With a signal the ego must have green (the turner's green is then permissive: it owes the ego the way).
-        const double t_ego = ego_time_to_crossing(ego_, ev.trigger_distance, &d_ego);
-        if (t_ego < 0.0) return;
-        const std::string approach = ev.route.front() + "_0";
-        const auto ego_end = libsumo::Lane::getShape(Vehicle::getLaneID(ego_)).value.back();
-        const auto turner_end = libsumo::Lane::getShape(approach).value.back();
-        if (std::hypot(ego_end.x - turner_end.x, ego_end.y - turner_end.y) > 30.0) return;
-        const double length = libsumo::Lane::getLength(approach);
-        const double arrive = std::max(0.0, t_ego + ev.arrival_offset);
-        // Slowing from v0 (at most the street's speed) to turn_speed, reached at the end of the approach.
-        const double v0 = std::min(libsumo::Lane::getMaxSpeed(approach), ev.turn_speed + kTurnApproachDecel * arrive);
-        const double t_dec = std::max(0.0, (v0 - ev.turn_speed) / kTurnApproachDecel);
-        const double travel = v0 * t_dec - 0.5 * kTurnApproachDecel * t_dec * t_dec + ev.turn_speed * (arrive - t_dec);
-        const double pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
-        libsumo::Route::add(e.id + "_route", ev.route);
-        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", sumo_number(pos), sumo_number(std::max(0.0, v0)));
-        e.speed = ev.turn_speed;
-        e.start_speed = std::max(ev.turn_speed, v0);
-        e.phase = Phase::inserted;
-        e.phase_ms = t_ms;
-        ++started_turns_;
-        return;
-      }
-      case Phase::inserted:
-        return;  // waits for its departure (on_departed)
-      case Phase::running: {
-        if (e.phase_ms < 0) {
-          e.phase_ms = t_ms;
-          Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay);
-          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
-        }
-        // Released once it is on the edge it turned into (past the ego's lane), or after the hold.
-        const bool turned = Vehicle::getRoadID(e.id) == ev.route[1];
-        if (turned || t_ms >= e.phase_ms + kTurnMergeHoldMs) {
-          release(session, e);
-          return;
-        }
-        // setSpeed commands the coming step, so aim at t + step.
-        const double elapsed = static_cast<double>(t_ms + step_ms - e.phase_ms) / 1000.0;
-        Vehicle::setSpeed(e.id, std::max(e.speed, e.start_speed - kTurnApproachDecel * elapsed));
-        return;
-      }
-      default:
-        return;
-    }
-  });
+  double d_ego = 0.0;
+  // With a signal the ego must have green (the turner's green is then permissive: it owes the ego the way).
+  const double t_ego = ego_time_to_crossing(s.ego, ev.trigger_distance, &d_ego);
+  if (t_ego < 0.0) return Trigger::wait;
+  const std::string approach = ev.route.front() + "_0";
+  if (!ends_meet(s.ego, approach)) return Trigger::wait;
+  const double length = libsumo::Lane::getLength(approach);
+  const double arrive = std::max(0.0, t_ego + ev.arrival_offset);
+  // Slowing from v0 (at most the street's speed) to turn_speed, reached at the end of the approach.
+  const double v0 = std::min(libsumo::Lane::getMaxSpeed(approach), ev.turn_speed + kTurnApproachDecel * arrive);
+  const double t_dec = std::max(0.0, (v0 - ev.turn_speed) / kTurnApproachDecel);
+  const double travel = v0 * t_dec - 0.5 * kTurnApproachDecel * t_dec * t_dec + ev.turn_speed * (arrive - t_dec);
+  in.route = ev.route;
+  in.pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
+  in.speed = std::max(0.0, v0);
+  e.speed = ev.turn_speed;
+  e.start_speed = std::max(ev.turn_speed, v0);
+  return Trigger::insert;
+}
+
+void turn_across_drive(const Step& s, State& e) {
+  Vehicle::setSpeed(e.id, std::max(e.speed, e.start_speed - kTurnApproachDecel * s.ahead_s(e.phase_ms)));
+}
+
+// pull_out with a route (pulling out across): triggered as a turner, a car
+// is added standing at the stop line of `route[0]` (a side street crossing
+// the ego's), and starts from standstill at `pull_accel` (up to its
+// approach's limit) at the moment that brings its front to the ego's path
+// (the crossing of both lanes' last segments) `arrival_offset` s after the
+// ego's front would reach it at its trigger-time speed: it moves for t_a =
+// sqrt(2 d / a) s before the conflict (d = its distance to the ego's path),
+// ignoring its red light and right of way. The gentler `a`, the longer its
+// accelerating approach is in its history before the conflict; constant
+// velocity, extrapolating its current speed a t, expects it at the ego's
+// path tau^2 / (2 t) s later than it comes, tau s before it does
+// (docs/stress.md "pull_out"). Released as a turner.
+Trigger pull_across_trigger(const Step& s, State& e, Insertion& in) {
+  const EgoEvent& ev = e.event;
+  double d_ego = 0.0;
+  if (ego_time_to_crossing(s.ego, ev.trigger_distance, &d_ego) < 0.0) return Trigger::wait;
+  const std::string approach = ev.route.front() + "_0";
+  double to_path_ego = 0.0, to_path = 0.0;
+  if (!crossing_point(Vehicle::getLaneID(s.ego), approach, &to_path_ego, &to_path)) return Trigger::wait;
+  const double meet = (d_ego + to_path_ego) / Vehicle::getSpeed(s.ego) + ev.arrival_offset;
+  const double t_a = std::sqrt(2.0 * (to_path + kPullAcrossStandBack) / ev.pull_accel);
+  const double start = std::max(0.0, meet - t_a);  // s from now it starts to move
+  in.route = ev.route;
+  in.pos = std::max(0.0, libsumo::Lane::getLength(approach) - kPullAcrossStandBack);
+  in.speed = 0.0;
+  e.speed = libsumo::Lane::getMaxSpeed(approach);
+  e.start_speed = 0.0;
+  e.target_ms = s.t_ms + static_cast<std::int64_t>(std::llround(start * 1000.0));
+  return Trigger::insert;
+}
+
+void pull_across_drive(const Step& s, State& e) {
+  const double moving = s.ahead_s(e.target_ms);
+  Vehicle::setSpeed(e.id, moving <= 0.0 ? 0.0 : std::min(e.speed, e.event.pull_accel * moving));
 }
 
 // ramp_merge: once the ego is `trigger_distance` m from the end of its lane
@@ -216,102 +276,53 @@ void EgoEventEngine::step_turn_across(const SumoSession& session, State& e, std:
 // is in its history at the last moment the ego can still brake for it.
 // Then it keeps accelerating in the ego's lane for kMergeChangeHoldMs
 // before SUMO takes over (docs/stress.md "ramp_merge").
-void EgoEventEngine::step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms,
-                                     std::int64_t step_ms) {
+Trigger ramp_merge_trigger(const Step& s, State& e, Insertion& in) {
   const EgoEvent& ev = e.event;
-  session.call(e.id, "scripting a merger from the on-ramp", [&] {
-    // Its scripted speed at time t (ms): merge_accel from its departure, up to the limit.
-    const auto speed_at = [&](std::int64_t t) {
-      return std::min(e.speed, e.start_speed + ev.merge_accel * static_cast<double>(t - e.phase_ms) / 1000.0);
-    };
-    // setSpeed commands the coming step, so aim at t + step.
-    const auto accelerate = [&] { Vehicle::setSpeed(e.id, speed_at(t_ms + step_ms)); };
-    switch (e.phase) {
-      case Phase::waiting: {
-        double d_ego = 0.0;
-        const double t_ego = ego_time_to_lane_end(ego_, ev.trigger_distance, &d_ego);
-        if (t_ego < 0.0) return;
-        const auto route = Vehicle::getRoute(ego_);
-        const int at = Vehicle::getRouteIndex(ego_);
-        if (at < 0 || at + 1 >= static_cast<int>(route.size()) || route[at + 1] != ev.route[1]) return;
-        const std::string ramp = ev.route.front() + "_0";
-        const double length = libsumo::Lane::getLength(ramp);
-        const double arrive = std::max(0.0, t_ego + ev.arrival_offset);
-        const double v0 = std::max(0.0, ev.merge_speed - ev.merge_accel * arrive);
-        const double t_acc = (ev.merge_speed - v0) / ev.merge_accel;  // from v0 to merge_speed
-        const double travel = v0 * t_acc + 0.5 * ev.merge_accel * t_acc * t_acc + ev.merge_speed * (arrive - t_acc);
-        const double pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
-        libsumo::Route::add(e.id + "_route", ev.route);
-        Vehicle::add(e.id, e.id + "_route", type_, "now", "0", sumo_number(pos), sumo_number(v0));
-        e.speed = libsumo::Lane::getMaxSpeed(ev.route[1] + "_1");  // the main road's limit
-        e.start_speed = v0;
-        e.target_lane = 1;
-        e.phase = Phase::inserted;
-        e.phase_ms = t_ms;
-        ++started_merges_;
-        return;
-      }
-      case Phase::inserted:
-        return;  // waits for its departure (on_departed)
-      case Phase::approaching: {
-        if (e.phase_ms < 0) {  // departed: the acceleration is timed from now
-          e.phase_ms = t_ms;
-          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
-          Vehicle::setSpeedMode(e.id, kMergerSpeedMode);
-          if (ev.merge_accel > Vehicle::getAccel(e.id)) Vehicle::setAccel(e.id, ev.merge_accel);
-        }
-        const std::string lane0 = ev.route[1] + "_0";
-        if (!e.drift_scheduled && Vehicle::getLaneID(e.id) == lane0) schedule_ramp_drift(e, t_ms, step_ms);
-        if (e.drift_scheduled && t_ms + step_ms >= e.target_ms) {
-          e.drift_s = Vehicle::getLanePosition(e.id) +
-                      ramp_distance(speed_at(t_ms), ev.merge_accel, e.speed, static_cast<double>(step_ms) / 1000.0);
-          e.target_ms = t_ms + step_ms;  // the drift's first position is the coming step's
-          e.phase = Phase::cutting;
-          move_ramp_drift(e, t_ms + step_ms);
-          return;
-        }
-        accelerate();
-        if (t_ms - e.phase_ms > kTurnMergeHoldMs) release(session, e);
-        return;
-      }
-      case Phase::cutting:  // the scripted drift
-        if (move_ramp_drift(e, t_ms + step_ms)) {
-          e.phase = Phase::running;
-          Vehicle::setSpeed(e.id, speed_at(t_ms + step_ms));
-        }
-        return;
-      case Phase::running:  // in the ego's lane, still accelerating
-        if (t_ms >= e.target_ms + to_ms(ev.lane_change_duration) + kMergeChangeHoldMs) {
-          release(session, e);
-          return;
-        }
-        accelerate();
-        return;
-      default:
-        return;
-    }
-  });
+  double d_ego = 0.0;
+  const double t_ego = ego_time_to_lane_end(s.ego, ev.trigger_distance, &d_ego);
+  if (t_ego < 0.0) return Trigger::wait;
+  const auto route = Vehicle::getRoute(s.ego);
+  const int at = Vehicle::getRouteIndex(s.ego);
+  if (at < 0 || at + 1 >= static_cast<int>(route.size()) || route[at + 1] != ev.route[1]) return Trigger::wait;
+  const std::string ramp = ev.route.front() + "_0";
+  const double length = libsumo::Lane::getLength(ramp);
+  const double arrive = std::max(0.0, t_ego + ev.arrival_offset);
+  const double v0 = std::max(0.0, ev.merge_speed - ev.merge_accel * arrive);
+  const double t_acc = (ev.merge_speed - v0) / ev.merge_accel;  // from v0 to merge_speed
+  const double travel = v0 * t_acc + 0.5 * ev.merge_accel * t_acc * t_acc + ev.merge_speed * (arrive - t_acc);
+  in.route = ev.route;
+  in.pos = std::clamp(length - travel, 0.0, std::max(0.0, length - 1.0));
+  in.speed = v0;
+  e.speed = libsumo::Lane::getMaxSpeed(ev.route[1] + "_1");  // the main road's limit
+  e.start_speed = v0;
+  e.target_lane = 1;
+  return Trigger::insert;
+}
+
+// A merger's scripted speed at time t (ms): merge_accel from its departure, up to the limit.
+double merger_speed(const State& e, std::int64_t t) {
+  return std::min(e.speed, e.start_speed + e.event.merge_accel * static_cast<double>(t - e.phase_ms) / 1000.0);
 }
 
 // When the merger (on the acceleration lane now) begins its drift: its rear
 // is to be `gap` m ahead of the ego's front, the ego keeping its speed now,
 // half the drift after it begins. Both speeds are the scripted ones (the
 // merger's: merge_accel up to the limit), stepped on the simulation's grid.
-void EgoEventEngine::schedule_ramp_drift(State& e, std::int64_t t_ms, std::int64_t step_ms) const {
+void schedule_ramp_drift(const Step& st, State& e) {
   const EgoEvent& ev = e.event;
   const LaneFrame f = lane_frame(ev.route[1] + "_0");
-  const auto pe = Vehicle::getPosition(ego_);
-  const double s_ego = f.along(pe.x, pe.y), v_ego = Vehicle::getSpeed(ego_);
+  const auto pe = Vehicle::getPosition(st.ego);
+  const double s_ego = f.along(pe.x, pe.y), v_ego = Vehicle::getSpeed(st.ego);
   const double s_m = Vehicle::getLanePosition(e.id), len = Vehicle::getLength(e.id);
-  const double dt = static_cast<double>(step_ms) / 1000.0;
-  const double v_m = std::min(e.speed, e.start_speed + ev.merge_accel * static_cast<double>(t_ms - e.phase_ms) / 1000.0);
+  const double dt = static_cast<double>(st.step_ms) / 1000.0;
+  const double v_m = merger_speed(e, st.t_ms);
   std::int64_t k = 0;
   for (; k < 600; ++k) {  // 60 s at 0.1 s steps: the ego catches up long before
     const double t = static_cast<double>(k) * dt;
     if (s_m + ramp_distance(v_m, ev.merge_accel, e.speed, t) - len - (s_ego + v_ego * t) <= ev.gap) break;
   }
   const std::int64_t half = to_ms(0.5 * ev.lane_change_duration);
-  e.target_ms = std::max(t_ms + step_ms, t_ms + k * step_ms - half);
+  e.target_ms = std::max(st.t_ms + st.step_ms, st.t_ms + k * st.step_ms - half);
   e.drift_scheduled = true;
 }
 
@@ -319,13 +330,13 @@ void EgoEventEngine::schedule_ramp_drift(State& e, std::int64_t t_ms, std::int64
 // what it has travelled since the drift began, drift_fraction of the way from
 // the acceleration lane's centre to the ego's lane's, heading along its
 // motion. Returns true once the drift is complete (it is in the ego's lane).
-bool EgoEventEngine::move_ramp_drift(const State& e, std::int64_t t) const {
+bool move_ramp_drift(const State& e, std::int64_t t) {
   const EgoEvent& ev = e.event;
   const LaneFrame f0 = lane_frame(ev.route[1] + "_0");
   const LaneFrame f1 = lane_frame(ev.route[1] + "_" + std::to_string(e.target_lane));
   const double width = f0.left(f1.x0, f1.y0);  // between the two lane centres
   const double el = static_cast<double>(t - e.target_ms) / 1000.0;
-  const double v0 = std::min(e.speed, e.start_speed + ev.merge_accel * static_cast<double>(e.target_ms - e.phase_ms) / 1000.0);
+  const double v0 = merger_speed(e, e.target_ms);
   const double v = std::min(e.speed, v0 + ev.merge_accel * el);
   const double s = e.drift_s + ramp_distance(v0, ev.merge_accel, e.speed, el);
   double dfdu = 0.0;
@@ -343,66 +354,131 @@ bool EgoEventEngine::move_ramp_drift(const State& e, std::int64_t t) const {
   return el >= ev.lane_change_duration;
 }
 
-// pull_out with a route (pulling out across): triggered as a red-light
-// runner, a car is added standing at the stop line of `route[0]` (a side
-// street crossing the ego's), and starts from standstill at `pull_accel`
-// (up to its approach's limit) at the moment that brings its front to the
-// ego's path (the crossing of both lanes' last segments) `arrival_offset` s
-// after the ego's front would reach it at its trigger-time speed: it moves
-// for t_a = sqrt(2 d / a) s before the conflict (d = its distance to the
-// ego's path), ignoring its red light and right of way. The gentler `a`,
-// the longer its accelerating approach is in its history before the
-// conflict; constant velocity, extrapolating its current speed a t, expects
-// it at the ego's path tau^2 / (2 t) s later than it comes, tau s before it
-// does (docs/stress.md "pull_out").
-void EgoEventEngine::step_pull_across(const SumoSession& session, State& e, std::int64_t t_ms,
-                                      std::int64_t step_ms) {
+void ramp_merge_drive(const Step& s, State& e) {
   const EgoEvent& ev = e.event;
-  session.call(e.id, "scripting a car pulling out across the ego's path", [&] {
-    switch (e.phase) {
-      case Phase::waiting: {
-        double d_ego = 0.0;
-        if (ego_time_to_crossing(ego_, ev.trigger_distance, &d_ego) < 0.0) return;
-        const std::string approach = ev.route.front() + "_0";
-        double to_path_ego = 0.0, to_path = 0.0;
-        if (!crossing_point(Vehicle::getLaneID(ego_), approach, &to_path_ego, &to_path)) return;
-        const double meet = (d_ego + to_path_ego) / Vehicle::getSpeed(ego_) + ev.arrival_offset;
-        const double t_a = std::sqrt(2.0 * (to_path + kPullAcrossStandBack) / ev.pull_accel);
-        const double start = std::max(0.0, meet - t_a);  // s from now it starts to move
-        const double length = libsumo::Lane::getLength(approach);
-        libsumo::Route::add(e.id + "_route", ev.route);
-        Vehicle::add(e.id, e.id + "_route", type_, "now", "0",
-                     sumo_number(std::max(0.0, length - kPullAcrossStandBack)), "0");
-        e.speed = libsumo::Lane::getMaxSpeed(approach);
-        e.start_speed = 0.0;
-        e.target_ms = t_ms + static_cast<std::int64_t>(std::llround(start * 1000.0));
-        e.phase = Phase::inserted;
-        e.phase_ms = t_ms;
-        ++started_pull_outs_;
+  const std::int64_t next = s.t_ms + s.step_ms;  // setSpeed and moveToXY command the coming step
+  switch (e.phase) {
+    case Phase::approaching:
+      if (!e.drift_scheduled && Vehicle::getLaneID(e.id) == ev.route[1] + "_0") schedule_ramp_drift(s, e);
+      if (e.drift_scheduled && next >= e.target_ms) {
+        const double dt = static_cast<double>(s.step_ms) / 1000.0;
+        const double v = merger_speed(e, s.t_ms);
+        e.drift_s = Vehicle::getLanePosition(e.id) + ramp_distance(v, ev.merge_accel, e.speed, dt);
+        e.target_ms = next;  // the drift's first position is the coming step's
+        e.phase = Phase::cutting;
+        move_ramp_drift(e, next);
         return;
       }
-      case Phase::inserted:
-        return;  // waits for its departure (on_departed)
-      case Phase::running: {
-        if (e.phase_ms < 0) {
-          e.phase_ms = t_ms;
-          Vehicle::setSpeedMode(e.id, kSpeedModeIgnoreRightOfWay & ~2);  // and its type's accel limit
-          Vehicle::setLaneChangeMode(e.id, kLaneChangeModeNone);
-          if (ev.pull_accel > Vehicle::getAccel(e.id)) Vehicle::setAccel(e.id, ev.pull_accel);
-        }
-        if (Vehicle::getRoadID(e.id) == ev.route[1] || t_ms >= e.target_ms + kTurnMergeHoldMs) {
-          release(session, e);
-          return;
-        }
-        // setSpeed commands the coming step, so aim at t + step.
-        const double moving = static_cast<double>(t_ms + step_ms - e.target_ms) / 1000.0;
-        Vehicle::setSpeed(e.id, moving <= 0.0 ? 0.0 : std::min(e.speed, ev.pull_accel * moving));
-        return;
+      Vehicle::setSpeed(e.id, merger_speed(e, next));
+      return;
+    case Phase::cutting:  // the scripted drift
+      if (move_ramp_drift(e, next)) {
+        e.phase = Phase::running;
+        Vehicle::setSpeed(e.id, merger_speed(e, next));
       }
-      default:
-        return;
-    }
-  });
+      return;
+    case Phase::running:  // in the ego's lane, still accelerating
+      Vehicle::setSpeed(e.id, merger_speed(e, next));
+      return;
+    default:
+      return;
+  }
 }
 
-}  // namespace trajfuse::sim
+Modes ramp_merge_restore(const State& e) {
+  switch (e.phase) {
+    case Phase::approaching:
+    case Phase::running:  // in the ego's lane after its drift, still accelerating
+      return {.lane_change = kLaneChangeModeNone, .speed = kMergerSpeedMode};
+    case Phase::cutting:  // its drift is placed anew every step (moveToXY)
+      return {.lane_change = kLaneChangeModeNone};
+    default:
+      return {};
+  }
+}
+
+}  // namespace
+
+const Script& red_light_runner_script() {
+  static constexpr Script s{
+      .what = "scripting a red-light runner across the ego's path",
+      .count = "red_light_runner",
+      .first = Phase::running,
+      .give_up_ms = kNoHold,
+      .leaves_on_route_exit = false,
+      .trigger = runner_trigger,
+      .departure = [](const EgoEvent& ev) { return Modes{.speed = runner_speed_mode(ev), .accel = ev.runner_accel}; },
+      .drive = runner_drive,
+      .hold_until = [](const State& e) { return e.phase_ms + kRunnerHoldMs; },
+      .restore = [](const State& e) { return Modes{.speed = runner_speed_mode(e.event)}; },
+  };
+  return s;
+}
+
+const Script& turn_across_script() {
+  static constexpr Script s{
+      .what = "scripting a car turning across the ego's path",
+      .count = "turn_across",
+      .first = Phase::running,
+      .give_up_ms = kNoHold,
+      .leaves_on_route_exit = true,
+      .trigger = turn_across_trigger,
+      .departure = [](const EgoEvent&) {
+        return Modes{.lane_change = kLaneChangeModeNone, .speed = kSpeedModeIgnoreRightOfWay};
+      },
+      .drive = turn_across_drive,
+      .hold_until = [](const State& e) { return e.phase_ms + kTurnMergeHoldMs; },
+      .restore = [](const State&) { return Modes{.speed = kSpeedModeIgnoreRightOfWay}; },
+  };
+  return s;
+}
+
+// Pulling out across: right of way and red lights ignored, and its type's
+// acceleration limit (bit 1 cleared; lifted to pull_accel).
+constexpr int kPullAcrossSpeedMode = kSpeedModeIgnoreRightOfWay & ~2;
+
+const Script& pull_across_script() {
+  static constexpr Script s{
+      .what = "scripting a car pulling out across the ego's path",
+      .count = "pull_out",
+      .first = Phase::running,
+      .give_up_ms = kNoHold,
+      .leaves_on_route_exit = true,
+      .trigger = pull_across_trigger,
+      .departure =
+          [](const EgoEvent& ev) {
+            return Modes{.lane_change = kLaneChangeModeNone, .speed = kPullAcrossSpeedMode, .accel = ev.pull_accel};
+          },
+      .drive = pull_across_drive,
+      .hold_until = [](const State& e) { return e.target_ms + kTurnMergeHoldMs; },  // from when it starts to move
+      .restore = [](const State&) { return Modes{.speed = kPullAcrossSpeedMode}; },
+  };
+  return s;
+}
+
+const Script& ramp_merge_script() {
+  static constexpr Script s{
+      .what = "scripting a merger from the on-ramp",
+      .count = "ramp_merge",
+      .first = Phase::approaching,
+      .give_up_ms = kTurnMergeHoldMs,
+      .leaves_on_route_exit = false,
+      .trigger = ramp_merge_trigger,
+      .departure =
+          [](const EgoEvent& ev) {
+            return Modes{.lane_change = kLaneChangeModeNone, .speed = kMergerSpeedMode, .accel = ev.merge_accel};
+          },
+      .drive = ramp_merge_drive,
+      .hold_until =
+          [](const State& e) {
+            // from the end of its drift
+            return e.phase == Phase::running
+                       ? e.target_ms + to_ms(e.event.lane_change_duration) + kMergeChangeHoldMs
+                       : kNoHold;
+          },
+      .restore = ramp_merge_restore,
+  };
+  return s;
+}
+
+}  // namespace trajfuse::sim::ego_script

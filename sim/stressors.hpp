@@ -7,11 +7,13 @@
 // and hand control back to SUMO when they end.
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <unordered_set>
 #include <vector>
 
+#include "sim/ego_event_script.hpp"
 #include "sim/rng.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/session.hpp"
@@ -114,36 +116,17 @@ class EgoEventEngine {
   bool empty() const { return events_.empty(); }
 
  private:
-  enum class Phase { waiting, inserted, approaching, cutting, braking, running, done };
-  struct State {
-    EgoEvent event;
-    std::string id;
-    Phase phase = Phase::waiting;
-    std::int64_t phase_ms = 0;  // when the phase began
-    double speed = 0.0;         // m/s held (approach, cut) or at the start of braking
-    int target_lane = 0;
-    std::int64_t target_ms = 0;  // pull_out: when its lane change began (across: when it starts to move)
-    double start_speed = 0.0;    // red_light_runner, turn_across, ramp_merge: m/s it is added at
-    // ramp_merge: its drift into the ego's lane begins at target_ms (fixed
-    // once it is on the acceleration lane), from drift_s m along that lane.
-    double drift_s = 0.0;
-    bool drift_scheduled = false;
-  };
-  void step_cut_in(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
-  void step_runner(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
-  void step_pull_out(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
-  // sim/ego_events_turn_merge.cpp
-  void step_turn_across(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
-  void step_ramp_merge(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
-  void step_pull_across(const SumoSession& session, State& e, std::int64_t t_ms, std::int64_t step_ms);
-  void schedule_ramp_drift(State& e, std::int64_t t_ms, std::int64_t step_ms) const;
-  bool move_ramp_drift(const State& e, std::int64_t t) const;
+  using State = ego_script::State;
+  // The one phase driver of every kind (sim/ego_events.cpp).
+  void advance(const SumoSession& session, State& e, const ego_script::Step& step);
+  void insert(State& e, const ego_script::Step& step);
   void release(const SumoSession& session, State& e) const;
 
   std::vector<State> events_;
   std::string ego_, type_;
-  std::size_t started_cut_ins_ = 0, started_runners_ = 0, started_pull_outs_ = 0, skipped_ = 0;
-  std::size_t started_turns_ = 0, started_merges_ = 0;
+  std::map<std::string, std::size_t> started_;  // by ego_script::Script::count
+  std::size_t skipped_ = 0;
+  std::size_t started(const char* count) const;
 };
 
 }  // namespace trajfuse::sim
