@@ -177,7 +177,7 @@ TEST(LiveCli, BadInputIsExit2AndLeavesNoOutputOrKeepsTheEarlierOne) {
     EXPECT_EQ(r2.exit_code, 2) << bad;
     const std::string flag = bad.substr(0, bad.find(' '));
     EXPECT_NE(r2.err.find(flag), std::string::npos) << bad << ": " << r2.err;
-    EXPECT_EQ(std::count(r2.err.begin(), r2.err.end(), '\n'), 1) << bad << ": " << r2.err;
+    EXPECT_EQ(newline_count(r2.err), 1) << bad << ": " << r2.err;
     EXPECT_LT(r2.err.size(), 300u) << bad << ": " << r2.err;
   }
   EXPECT_EQ(live(highway() + " --seed 1 --predictor cv --pipeline maybe --out " + out).exit_code, 2);
@@ -236,8 +236,6 @@ TEST(LiveCli, SumoSteppingOptionsReachSumoAndTheManifest) {
   EXPECT_GT(prediction_lines(out.file("predictions.jsonl.zst")).size(), 0u);
 }
 
-int live_error_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
 TEST(LiveCli, PipelinedPredictorFailureIsExit3OneLineAndNoOutput) {
   TempDir dir;
   // An external baseline that shakes hands, then answers garbage: it fails on
@@ -257,7 +255,7 @@ TEST(LiveCli, PipelinedPredictorFailureIsExit3OneLineAndNoOutput) {
     const auto r = live(highway() + kRun + "--predictor baseline --baseline external --external '/usr/bin/python3 " +
                         script + "' --pipeline " + mode + " --out " + out);
     EXPECT_EQ(r.exit_code, 3) << mode << ": " << r.err;
-    EXPECT_EQ(live_error_lines(r.err), 1) << mode << ": " << r.err;
+    EXPECT_EQ(newline_count(r.err), 1) << mode << ": " << r.err;
     EXPECT_NE(r.err.find("garbage"), std::string::npos) << r.err;
     EXPECT_EQ(read_file(out + "/manifest.json"), "{\"format\": \"trajfuse.live/1\"}\n");
     EXPECT_FALSE(std::filesystem::exists(out + "/predictions.jsonl.zst"));
@@ -266,30 +264,19 @@ TEST(LiveCli, PipelinedPredictorFailureIsExit3OneLineAndNoOutput) {
 
 TEST(LiveCli, PipelinedSumoErrorMidRunIsExit3OneLineAndNoOutput) {
   TempDir dir;
-  // Two roads that do not meet: the trip departing at 20 s has no route,
-  // while the ticks before it are being predicted on the other thread.
-  const std::string net = make_network(
-      dir, "broken",
-      "<node id=\"a\" x=\"0\" y=\"0\"/><node id=\"b\" x=\"500\" y=\"0\"/>"
-      "<node id=\"c\" x=\"0\" y=\"100\"/><node id=\"d\" x=\"500\" y=\"100\"/>\n",
-      "<edge id=\"south\" from=\"a\" to=\"b\" speed=\"15\"/><edge id=\"north\" from=\"c\" to=\"d\" speed=\"15\"/>\n");
-  write_file(dir.file("broken.rou.xml"), R"(<routes>
-  <flow id="ok" from="south" to="south" begin="0" end="100" period="2"/>
-  <trip id="lost" depart="20" from="south" to="north"/>
-</routes>
-)");
+  // The trip departing at 20 s has no route, while the ticks before it are
+  // being predicted on the other thread.
+  const UnroutableTrip broken = write_unroutable_trip(dir, 2);
   const std::string out = dir.file("out");
   for (const char* mode : {"on", "off"}) {
-    const auto r = live("--net " + net + " --routes " + dir.file("broken.rou.xml") +
+    const auto r = live("--net " + broken.net + " --routes " + broken.routes +
                         " --seed 1 --warmup 0 --duration 60 --predictor cv --pipeline " + mode + " --out " + out);
     EXPECT_EQ(r.exit_code, 3) << mode << ": " << r.err;
-    EXPECT_EQ(live_error_lines(r.err), 1) << mode << ": " << r.err;
+    EXPECT_EQ(newline_count(r.err), 1) << mode << ": " << r.err;
     EXPECT_NE(r.err.find("vehicle 'lost'"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("t=20.000 s"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << mode;
-    for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
-      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
-    }
+    EXPECT_EQ(staging_left(dir.path().string()), std::vector<std::string>{});
   }
 }
 

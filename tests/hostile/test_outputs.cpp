@@ -97,9 +97,7 @@ TEST(HostileOutputs, AFailedRunKeepsTheEarlierCompleteOutput) {
   const auto r = run(predict_cv_into(dir, dir.file("p.jsonl")));
   expect_refused(r, {dir.file("s.jsonl") + ":4:", "'history'"});
   EXPECT_EQ(test::read_file(dir.file("p.jsonl")), before);
-  for (const auto& e : fs::directory_iterator(dir.path())) {
-    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
-  }
+  EXPECT_EQ(test::staging_left(dir.path().string()), std::vector<std::string>{});
 }
 
 TEST(HostileOutputs, AFailedSimulateKeepsTheEarlierRunInItsFolder) {
@@ -119,9 +117,7 @@ TEST(HostileOutputs, AFailedSimulateKeepsTheEarlierRunInItsFolder) {
   for (const char* f : {"tracks.csv", "samples.jsonl", "timing.json", "sumo.log", "manifest.json"}) {
     EXPECT_EQ(test::read_file(run_dir + "/" + f), std::string("earlier ") + f + "\n") << f;
   }
-  for (const auto& e : fs::directory_iterator(dir.path())) {
-    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
-  }
+  EXPECT_EQ(test::staging_left(dir.path().string()), std::vector<std::string>{});
 }
 
 }  // namespace

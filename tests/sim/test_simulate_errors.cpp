@@ -2,7 +2,6 @@
 // stderr, the documented exit code, and no output that looks complete.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <filesystem>
 
 #include "tests/support/sim_test_support.hpp"
@@ -12,15 +11,13 @@ namespace {
 
 using namespace test;
 
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
 TEST(SimulateErrors, UnknownScenarioKeyIsBadInputNamingTheKeyPath) {
   TempDir dir;
   write_file(dir.file("s.yaml"), "family: highway\nstressors:\n  hard_braking:\n    rate: 3\n    decell: 6\n");
   const auto r = simulate("--scenario " + dir.file("s.yaml") + " --seed 1 --out " + dir.file("out"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("s.yaml:5: unknown key 'stressors.hard_braking.decell'"), std::string::npos) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(newline_count(r.err), 1) << r.err;
 }
 
 TEST(SimulateErrors, MissingNetworkFileIsBadInputNamingTheFile) {
@@ -41,7 +38,7 @@ TEST(SimulateErrors, ANetworkSumoCannotReadIsBadInput) {
   const auto r = simulate("--net " + dir.file("broken.net.xml") + " --seed 1 --out " + dir.file("out"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("SUMO could not load it"), std::string::npos) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(newline_count(r.err), 1) << r.err;
 }
 
 TEST(SimulateErrors, UsageErrorsAreBadInput) {
@@ -55,25 +52,15 @@ TEST(SimulateErrors, UsageErrorsAreBadInput) {
 
 TEST(SimulateErrors, ASumoErrorMidRunFailsNamingScenarioVehicleAndTime) {
   TempDir dir;
-  // Two roads that do not meet: the trip departing at 20 s has no route.
-  const std::string net = make_network(
-      dir, "broken",
-      "<node id=\"a\" x=\"0\" y=\"0\"/><node id=\"b\" x=\"500\" y=\"0\"/>"
-      "<node id=\"c\" x=\"0\" y=\"100\"/><node id=\"d\" x=\"500\" y=\"100\"/>\n",
-      "<edge id=\"south\" from=\"a\" to=\"b\" speed=\"15\"/><edge id=\"north\" from=\"c\" to=\"d\" speed=\"15\"/>\n");
-  write_file(dir.file("broken.rou.xml"), R"(<routes>
-  <flow id="ok" from="south" to="south" begin="0" end="100" period="5"/>
-  <trip id="lost" depart="20" from="south" to="north"/>
-</routes>
-)");
+  const UnroutableTrip broken = write_unroutable_trip(dir, 5);
   const std::string out = dir.file("out");
   std::filesystem::create_directories(out);
   write_file(out + "/manifest.json", "{\"format\": \"trajfuse.simulate/1\"}\n");  // left by an earlier run
   write_file(out + "/tracks.csv", "old\n");
-  const auto r = simulate("--net " + net + " --routes " + dir.file("broken.rou.xml") +
+  const auto r = simulate("--net " + broken.net + " --routes " + broken.routes +
                           " --seed 1 --warmup 0 --duration 60 --out " + out);
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(newline_count(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("scenario 'broken'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("vehicle 'lost'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("t=20.000 s"), std::string::npos) << r.err;
@@ -85,9 +72,7 @@ TEST(SimulateErrors, ASumoErrorMidRunFailsNamingScenarioVehicleAndTime) {
     EXPECT_FALSE(std::filesystem::exists(out + "/" + f)) << f << " left behind";
   }
   for (const std::string& folder : {out, dir.path().string()}) {
-    for (const auto& e : std::filesystem::directory_iterator(folder)) {
-      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
-    }
+    EXPECT_EQ(staging_left(folder), std::vector<std::string>{});
   }
 }
 

@@ -5,7 +5,6 @@
 // run starts (exit 2), and the headless replay of a recorded run.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -33,8 +32,6 @@ std::string run_path(const TempDir& dir, const std::string& variant, int seed) {
 }
 
 fs::file_time_type mtime(const std::string& path) { return fs::last_write_time(path); }
-
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 TEST(ClosedLoopStudyCli, RunsChildrenAggregatesWritesTheManifestLastAndResumes) {
   TempDir dir;
@@ -134,7 +131,7 @@ TEST(ClosedLoopStudyCli, AFailingRunIsNamedWithItsRerunCommandAndTheOthersAreKep
   const auto again = run_command(rerun);
   EXPECT_EQ(again.exit_code, 3) << again.err;
   EXPECT_NE(again.err.find("external predictor"), std::string::npos) << again.err;
-  EXPECT_EQ(lines(again.err), 1) << again.err;
+  EXPECT_EQ(newline_count(again.err), 1) << again.err;
 }
 
 TEST(ClosedLoopStudyCli, UnusableInputsAreBadInputBeforeAnyRunStarts) {
@@ -157,7 +154,7 @@ TEST(ClosedLoopStudyCli, UnusableInputsAreBadInputBeforeAnyRunStarts) {
     const auto r = closed_loop(c.args + out);
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << "\n" << r.err;
-    EXPECT_EQ(lines(r.err), 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(newline_count(r.err), 1) << c.args << "\n" << r.err;
     EXPECT_FALSE(fs::exists(dir.file("out/runs"))) << c.args;
   }
   const auto missing = run_cli("closed-loop --scenario " + dir.file("nope.yaml") + " --seeds 1 --predictor cv" + out);

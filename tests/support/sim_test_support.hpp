@@ -42,4 +42,26 @@ inline std::string make_network(const TempDir& dir, const std::string& stem, con
   return net;
 }
 
+// A SUMO error in the middle of a run: two roads that do not meet, a flow
+// on one of them every `flow_period` s from 0 to 100 s, and a trip
+// 'lost' from one to the other departing at 20 s, which has no route.
+struct UnroutableTrip {
+  std::string net, routes;
+};
+inline UnroutableTrip write_unroutable_trip(const TempDir& dir, int flow_period) {
+  UnroutableTrip t;
+  t.net = make_network(dir, "broken",
+                       "<node id=\"a\" x=\"0\" y=\"0\"/><node id=\"b\" x=\"500\" y=\"0\"/>"
+                       "<node id=\"c\" x=\"0\" y=\"100\"/><node id=\"d\" x=\"500\" y=\"100\"/>\n",
+                       "<edge id=\"south\" from=\"a\" to=\"b\" speed=\"15\"/>"
+                       "<edge id=\"north\" from=\"c\" to=\"d\" speed=\"15\"/>\n");
+  t.routes = dir.file("broken.rou.xml");
+  write_file(t.routes, "<routes>\n  <flow id=\"ok\" from=\"south\" to=\"south\" begin=\"0\" end=\"100\" period=\"" +
+                           std::to_string(flow_period) +
+                           "\"/>\n"
+                           "  <trip id=\"lost\" depart=\"20\" from=\"south\" to=\"north\"/>\n"
+                           "</routes>\n");
+  return t;
+}
+
 }  // namespace trajfuse::sim::test

@@ -1,8 +1,10 @@
 #pragma once
 // Shared helpers for tests: repository paths, temporary folders, running the
 // built trajfuse executable as a real subprocess.
+#include <algorithm>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace trajfuse::test {
 
@@ -36,5 +38,20 @@ class TempDir {
 
 std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& text);
+
+// Lines of `text` (its newlines): an error is to be one line on stderr.
+inline int newline_count(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// The staging folders and files (".tmp-" in the name: the outputs' temp +
+// rename) left in `folder`; a failed run is to leave none.
+inline std::vector<std::string> staging_left(const std::string& folder) {
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(folder)) {
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) left.push_back(e.path().string());
+  }
+  return left;
+}
 
 }  // namespace trajfuse::test
