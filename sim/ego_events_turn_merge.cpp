@@ -471,7 +471,7 @@ const Script& ramp_merge_script() {
       .drive = ramp_merge_drive,
       .hold_until =
           [](const State& e) {
-            // from the end of its drift
+            // kMergeChangeHoldMs after its drift (begun at target_ms) ended
             return e.phase == Phase::running
                        ? e.target_ms + to_ms(e.event.lane_change_duration) + kMergeChangeHoldMs
                        : kNoHold;
