@@ -5,10 +5,14 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "apps/command.hpp"
 #include "apps/self_executable.hpp"
+#include "common/child_runner.hpp"
 #include "common/process.hpp"
+#include "common/shell_quote.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/version.hpp"
 
@@ -53,6 +57,11 @@ int run_cli(int argc, char** argv) {
     } catch (const InputError& e) {
       std::cerr << name << ": error: " << e.what() << '\n';
       return static_cast<int>(ExitCode::kBadInput);
+    } catch (const sim::Interrupted& e) {
+      // Killed mid-run (SIGINT/SIGTERM): the same command runs it again.
+      std::cerr << name << ": runtime failure: " << e.what()
+                << "; rerun: " << sim::shell_command(std::vector<std::string>(argv, argv + argc)) << '\n';
+      return static_cast<int>(ExitCode::kRuntime);
     } catch (const RuntimeFailure& e) {
       std::cerr << name << ": runtime failure: " << e.what() << '\n';
       return static_cast<int>(ExitCode::kRuntime);

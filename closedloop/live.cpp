@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "closedloop/live_pipeline.hpp"
+#include "common/child_runner.hpp"
 #include "common/cpu_time.hpp"
 #include "common/hash.hpp"
 #include "formats/csv_field.hpp"
@@ -383,7 +384,9 @@ class LiveRun {
 
 }  // namespace
 
-LiveSummary run_live(const LiveRequest& req) {
+namespace {
+
+LiveSummary run_live_staged(const LiveRequest& req) {
   const auto t0 = Clock::now();
   StagedFolder staged(req.out_dir);  // the output folder is checked before any work
   const fs::path out(staged.path());
@@ -439,9 +442,24 @@ LiveSummary run_live(const LiveRequest& req) {
 
   const Json m = manifest_json(req, run, summary, header["baseline"]);
   write_text_file_atomic((out / kManifest).string(), m.dump(2) + "\n");
+  if (interrupted()) throw_interrupted("after the last tick");  // the run is not wanted any more
   staged.commit({kPredictions, kWarnings, kSummary, kTiming, kSumoLog}, kManifest);
   summary.wall_seconds = since(t0);
   return summary;
+}
+
+}  // namespace
+
+LiveSummary run_live(const LiveRequest& req) {
+  // Held before the staging folder exists: from then on SIGINT/SIGTERM end
+  // the run between two SUMO steps (sim/run.cpp), and the unwinding closes
+  // SUMO, joins the pipeline's worker and removes the staging folder.
+  const InterruptGuard signals;
+  try {
+    return run_live_staged(req);
+  } catch (const Interrupted& e) {
+    throw Interrupted(std::string(e.what()) + "; nothing written to " + req.out_dir + " (an earlier complete run there is kept)");
+  }
 }
 
 }  // namespace trajfuse::sim

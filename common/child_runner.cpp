@@ -19,7 +19,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_interrupt(int) { g_interrupted = 1; }
+extern "C" void on_interrupt(int sig) { g_interrupted = sig; }  // a signal number is never 0
 
 std::mutex g_guard_mutex;
 int g_guard_depth = 0;
@@ -54,6 +54,19 @@ InterruptGuard::~InterruptGuard() {
 }
 
 bool interrupted() { return g_interrupted != 0; }
+
+const char* interrupt_signal_name() {
+  switch (g_interrupted) {
+    case 0: return "";
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    default: return "a signal";
+  }
+}
+
+void throw_interrupted(const std::string& where) {
+  throw Interrupted(std::string("interrupted by ") + interrupt_signal_name() + " " + where);
+}
 
 void forget_interrupt_guards() {
   // The parent had one thread when it forked, so the mutex is free here.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/process.hpp"
+#include "predictor/errors.hpp"
 
 namespace trajfuse::sim {
 
@@ -43,9 +44,25 @@ class InterruptGuard {
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 };
 bool interrupted();
+// The signal that set the flag: "SIGINT", "SIGTERM" ("" when none).
+const char* interrupt_signal_name();
 // In a child forked from this process (common/process.hpp): no guard is
 // active there and no interrupt has been seen, whatever the parent's state.
 void forget_interrupt_guards();
+
+// A command that does its work in this process (`trajfuse simulate`, `live`)
+// holds an InterruptGuard around it and checks between two steps (a SUMO
+// step, a sample): `if (interrupted()) throw_interrupted(where)`. The
+// interrupt then unwinds the run as any failure does, so SUMO is closed and
+// the staging folder removed by their destructors (predictor/staged_folder.hpp)
+// where the signal's default action would have left both. Exit 3; main()
+// adds the command that reruns it.
+class Interrupted : public RuntimeFailure {
+ public:
+  using RuntimeFailure::RuntimeFailure;
+};
+// Throws Interrupted("interrupted by SIGTERM " + where).
+[[noreturn]] void throw_interrupted(const std::string& where);
 
 // A ChildProcess with a deadline: `timeout` s after the start its group gets
 // SIGTERM, `kill_grace` s later SIGKILL. Never blocks; the caller polls (the

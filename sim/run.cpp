@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <set>
 
+#include "common/child_runner.hpp"
 #include "common/cpu_time.hpp"
 #include "formats/time_ms.hpp"
 #include "predictor/errors.hpp"
@@ -196,6 +197,8 @@ RunResult run_scenario(const Scenario& s, const SimConfig& config, const RunOpti
     r.sumo_step_seconds += std::chrono::duration<double>(Clock::now() - step_start).count();
     ++r.steps;
     const std::int64_t t = session.time_ms();
+    // A command holding an InterruptGuard (simulate, live) stops here, between two steps.
+    if (interrupted()) throw_interrupted("at t=" + num(static_cast<double>(t) / 1000.0) + " s of the run");
     const bool recording = t >= r.record_start_ms;
     const auto count = static_cast<std::size_t>(session.call("", "counting vehicles", [] { return Vehicle::getIDCount(); }));
     r.vehicle_steps += count;

@@ -13,6 +13,7 @@
 #include "predictor/sample_compact.hpp"
 #include "predictor/sample_json.hpp"
 #include "predictor/version.hpp"
+#include "common/child_runner.hpp"
 #include "common/cpu_time.hpp"
 #include "common/hash.hpp"
 #include "sim/ego_sample_filter.hpp"
@@ -120,6 +121,8 @@ SamplesWritten write_samples_file(const SimulateRequest& req, const RunResult& r
   WindowStats kept;
   std::string line;  // one JSONL line, reused (predictor/sample_json.hpp)
   w.stats = build_windows(run.tracks, req.config.windows, ctx, [&](const Sample& sample) {
+    // Building a city's windows takes minutes (issue 19): an interrupt is seen per sample.
+    if (interrupted()) throw_interrupted("while writing the samples");
     if (near_ego) {
       if (!near_ego->keep(sample)) return;
       ++kept.samples;
@@ -232,7 +235,9 @@ void write_simulate_manifest(const SimulateRequest& req, const RunResult& run, c
 
 }  // namespace
 
-SimulateSummary simulate(const SimulateRequest& req) {
+namespace {
+
+SimulateSummary simulate_staged(const SimulateRequest& req) {
   StageMarks k;
   k.t0 = Clock::now();
   const Scenario& s = req.scenario;
@@ -265,10 +270,25 @@ SimulateSummary simulate(const SimulateRequest& req) {
 
   write_simulate_timing(out, run, k, written);
   write_simulate_manifest(req, run, summary, out);
+  if (interrupted()) throw_interrupted("after the samples");  // the run is not wanted any more
   staged.commit({kTracks, kSamples, kCompactSamples, kTiming, kSumoLog}, kManifest);
 
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - k.t0).count();
   return summary;
+}
+
+}  // namespace
+
+SimulateSummary simulate(const SimulateRequest& req) {
+  // As trajfuse live (closedloop/live.cpp): SIGINT/SIGTERM end the run
+  // between two SUMO steps or two samples, and the unwinding closes SUMO and
+  // removes the staging folder.
+  const InterruptGuard signals;
+  try {
+    return simulate_staged(req);
+  } catch (const Interrupted& e) {
+    throw Interrupted(std::string(e.what()) + "; nothing written to " + req.out_dir + " (an earlier complete run there is kept)");
+  }
 }
 
 }  // namespace trajfuse::sim

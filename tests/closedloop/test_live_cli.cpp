@@ -5,14 +5,20 @@
 // the states, the fused chain runs on a cv baseline, and bad input leaves no
 // output (or the earlier complete one) behind; the pipelined mode (SUMO on
 // one thread, the prediction of the tick before on another) writes the same
-// bytes as the serial one and fails the same way.
+// bytes as the serial one and fails the same way; a run killed with
+// SIGTERM or SIGINT mid-run (live and simulate) exits 3 with one line and
+// leaves no staging folder and no output, or the earlier one unchanged.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <thread>
 
+#include "common/process.hpp"
 #include "formats/tracks_csv.hpp"
 #include "predictor/checkpoint.hpp"
 #include "predictor/zstd_stream.hpp"
@@ -291,6 +297,134 @@ TEST(LiveCli, PipelinedSumoErrorMidRunIsExit3OneLineAndNoOutput) {
       EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
     }
   }
+}
+
+// What a killed run left: its exit code, its one stderr line, and the
+// simulated time it names ("... at t=12.5 s of the run").
+struct KilledRun {
+  int exit_code = -1;
+  std::string err;
+  double t = -1.0;
+};
+
+// Starts `trajfuse <command> ... --out <out>` as a real process (no shell),
+// waits until its staging folder beside `out` holds SUMO's log (SUMO runs)
+// and `delay_s` more, sends `signal` to that process alone (as `kill PID`),
+// and waits for it to end.
+KilledRun kill_mid_run(const std::vector<std::string>& args, const std::string& out, int signal, double delay_s) {
+  const std::filesystem::path parent = std::filesystem::path(out).parent_path();
+  std::vector<std::string> argv = {cli_path()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  argv.insert(argv.end(), {"--out", out, "--cache-dir", test_cache_dir(), "--quiet"});
+  const std::string log = parent.string() + "/killed.log";
+  ChildProcess child(argv, log);
+  const auto start = std::chrono::steady_clock::now();
+  auto waited = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  bool running = false;
+  while (!running && !child.poll() && waited() < 120.0) {
+    for (const auto& e : std::filesystem::directory_iterator(parent)) {
+      if (e.path().filename().string().find(".tmp-") != std::string::npos &&
+          std::filesystem::exists(e.path() / "sumo.log")) {
+        running = true;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  KilledRun k;
+  if (!running) {
+    ADD_FAILURE() << "the run never started or ended before the signal: " << read_file(log);
+    return k;
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+  ::kill(child.pid(), signal);
+  const auto sent = waited();
+  while (!child.poll()) {
+    if (waited() - sent > 60.0) {
+      ADD_FAILURE() << "still running 60 s after the signal";
+      child.kill_group(SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  k.exit_code = child.exit_code();
+  k.err = read_file(log);
+  const auto at = k.err.find(" at t=");
+  if (at != std::string::npos) k.t = std::stod(k.err.substr(at + 6));
+  std::filesystem::remove(log);
+  return k;
+}
+
+// Every file of a folder, by name, with its bytes.
+std::map<std::string, std::string> folder_bytes(const std::string& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files[e.path().filename().string()] = read_file(e.path().string());
+  return files;
+}
+
+void expect_no_staging(const std::string& parent) {
+  for (const auto& e : std::filesystem::directory_iterator(parent)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left behind: " << e.path();
+  }
+}
+
+// An hour of highway traffic (about 100 ticks a second here): the signal
+// always lands mid-run, after the first ticks.
+const std::vector<std::string> kLongLive = {"live", "--scenario", scenario_file("highway"), "--seed", "4", "--warmup",
+                                            "0", "--duration", "3600", "--predictor", "cv"};
+
+TEST(LiveCli, KilledMidRunIsExit3OneLineAndLeavesNoStagingNorOutput) {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const KilledRun k = kill_mid_run(kLongLive, out, SIGTERM, 1.5);
+  EXPECT_EQ(k.exit_code, 3) << k.err;
+  EXPECT_EQ(live_error_lines(k.err), 1) << k.err;
+  EXPECT_EQ(k.err.rfind("trajfuse live: runtime failure: interrupted by SIGTERM at t=", 0), 0u) << k.err;
+  EXPECT_GE(k.t, 1.0) << "signalled before the first ticks: " << k.err;  // ticks every 0.5 s from t=0.5
+  EXPECT_LT(k.t, 3600.0) << k.err;
+  EXPECT_NE(k.err.find("; nothing written to " + out + " (an earlier complete run there is kept); rerun: "), std::string::npos) << k.err;
+  EXPECT_NE(k.err.find("; rerun: " + cli_path() + " live --scenario "), std::string::npos) << k.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  expect_no_staging(dir.path().string());
+}
+
+TEST(LiveCli, InterruptedMidRunKeepsTheEarlierCompleteRunByteForByte) {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  ASSERT_EQ(live(highway() + kRun + "--predictor cv --out " + out).exit_code, 0);
+  const auto before = folder_bytes(out);
+  ASSERT_TRUE(before.count("manifest.json"));
+  for (const bool pipelined : {false, true}) {
+    std::vector<std::string> args = kLongLive;
+    args.insert(args.end(), {"--pipeline", pipelined ? "on" : "off"});
+    const KilledRun k = kill_mid_run(args, out, SIGINT, 1.5);
+    EXPECT_EQ(k.exit_code, 3) << k.err;
+    EXPECT_EQ(live_error_lines(k.err), 1) << k.err;
+    EXPECT_EQ(k.err.rfind("trajfuse live: runtime failure: interrupted by SIGINT at t=", 0), 0u) << k.err;
+    EXPECT_GE(k.t, 1.0) << k.err;
+    EXPECT_TRUE(folder_bytes(out) == before) << "the earlier run changed (pipeline " << pipelined << ")";
+    expect_no_staging(dir.path().string());
+  }
+}
+
+TEST(LiveCli, SimulateKilledMidRunLeavesNoStagingAndKeepsTheEarlierRun) {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const std::vector<std::string> args = {"simulate", "--scenario", scenario_file("highway"), "--seed", "4",
+                                         "--warmup", "0", "--duration", "3600"};
+  KilledRun k = kill_mid_run(args, out, SIGTERM, 1.5);
+  EXPECT_EQ(k.exit_code, 3) << k.err;
+  EXPECT_EQ(live_error_lines(k.err), 1) << k.err;
+  EXPECT_EQ(k.err.rfind("trajfuse simulate: runtime failure: interrupted by SIGTERM at t=", 0), 0u) << k.err;
+  EXPECT_NE(k.err.find("; rerun: " + cli_path() + " simulate --scenario "), std::string::npos) << k.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  expect_no_staging(dir.path().string());
+
+  ASSERT_EQ(simulate(highway() + kRun + "--out " + out).exit_code, 0);
+  const auto before = folder_bytes(out);
+  k = kill_mid_run(args, out, SIGTERM, 1.5);
+  EXPECT_EQ(k.exit_code, 3) << k.err;
+  EXPECT_EQ(live_error_lines(k.err), 1) << k.err;
+  EXPECT_TRUE(folder_bytes(out) == before) << "the earlier run changed";
+  expect_no_staging(dir.path().string());
 }
 
 }  // namespace
