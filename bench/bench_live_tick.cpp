@@ -5,7 +5,8 @@
 // is one LiveTicker::tick: live samples (histories, neighbours; no lane map
 // here), baseline, EKF candidates, fusion. Arg 0: N; Arg 1: the baseline
 // (0 cv, 1 context_net of the default shape), the fusion network of the
-// default shape, both with seeded weights (the cost does not depend on them).
+// default shape, both with seeded weights (the cost does not depend on them);
+// Arg 2: 0 free flow, 1 congested (the same N packed 10x denser, Density).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -23,17 +24,27 @@ using namespace trajfuse::sim;
 constexpr std::int64_t kTick = 500;
 constexpr std::int64_t kNow = 100 * kTick;
 
-TrackSet make_tracks(int n, std::vector<std::string>& vehicles) {
+// How tightly the vehicles are packed: free flow (one every 40 m on streets
+// 30 m apart, about 6 neighbours within 50 m) or congested (one every 8 m,
+// a standing queue's spacing, on streets 15 m apart: about 60 neighbours).
+// The same vehicles otherwise (speeds, curves), so only the density differs.
+struct Density {
+  double spacing, street_gap;
+};
+constexpr Density kFree{40.0, 30.0};
+constexpr Density kCongested{8.0, 15.0};
+
+TrackSet make_tracks(int n, const Density& density, std::vector<std::string>& vehicles) {
   TrackSet tracks;
-  constexpr int kPerStreet = 25;  // 1 km streets, one vehicle every 40 m
+  const int per_street = static_cast<int>(1000.0 / density.spacing);  // 1 km streets
   for (int i = 0; i < n; ++i) {
     Track t;
     t.source = "sumo";
     t.scene = "bench/1";
     t.agent = "veh" + std::to_string(i);
-    const int street = i / kPerStreet;
-    const double y = 30.0 * street;
-    const double x0 = 40.0 * (i % kPerStreet);
+    const int street = i / per_street;
+    const double y = density.street_gap * street;
+    const double x0 = density.spacing * (i % per_street);
     const double v = 8.0 + 6.0 * ((i * 37) % 100) / 100.0;
     const double a = ((i * 13) % 7 - 3) * 0.3;  // some accelerate, some brake
     for (int k = 0; k < 9; ++k) {
@@ -83,6 +94,7 @@ FusionModel fusion_model() {
 void BM_LiveTick(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const bool context_net = state.range(1) == 1;
+  const bool congested = state.range(2) == 1;
   std::unique_ptr<Predictor> baseline;
   if (context_net) {
     baseline = std::make_unique<ContextNetPredictor>(context_net_model());
@@ -92,7 +104,7 @@ void BM_LiveTick(benchmark::State& state) {
   auto chain = std::make_unique<OnlineChain>(OnlineVariant::fused, PredictorConfig{}, std::move(baseline), fusion_model());
   LiveTicker ticker(std::move(chain), WindowConfig{}, WindowContext{}, WarningConfig{}, LiveSelection{});
   std::vector<std::string> vehicles;
-  const TrackSet tracks = make_tracks(n, vehicles);
+  const TrackSet tracks = make_tracks(n, congested ? kCongested : kFree, vehicles);
   LiveStageSeconds sum;
   std::size_t predicted = 0, neighbours = 0;
   for (auto _ : state) {
@@ -108,7 +120,8 @@ void BM_LiveTick(benchmark::State& state) {
     benchmark::DoNotOptimize(out.predictions.data());
   }
   if (predicted != static_cast<std::size_t>(n) * state.iterations()) state.SkipWithError("not every vehicle predicted");
-  state.SetLabel(context_net ? "fused, context_net baseline" : "fused, cv baseline");
+  state.SetLabel(std::string(context_net ? "fused, context_net baseline" : "fused, cv baseline") +
+                 (congested ? ", congested" : ", free flow"));
   state.SetItemsProcessed(static_cast<std::int64_t>(predicted));
   const double per = 1e6 / static_cast<double>(predicted);
   state.counters["us_per_vehicle"] = benchmark::Counter(static_cast<double>(predicted),
@@ -121,7 +134,7 @@ void BM_LiveTick(benchmark::State& state) {
   state.counters["neighbours"] = static_cast<double>(neighbours) / n;
 }
 BENCHMARK(BM_LiveTick)
-    ->ArgsProduct({{100, 1000, 5000}, {0, 1}})
+    ->ArgsProduct({{100, 1000, 5000}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
@@ -96,7 +97,7 @@ const LiveTickOutput& LiveTicker::tick(std::int64_t t_ms, const TrackSet& tracks
 
   const auto t0 = Clock::now();
   select(t_ms, tracks, vehicles);
-  out_.samples = build_live_samples(tracks, t_ms, agents_, windows_, context_);
+  build_live_samples_into(tracks, t_ms, agents_, windows_, context_, out_.samples);  // last tick's buffers reused
   // build_live_samples keeps the order asked for and leaves out agents
   // without a point at the observation time; a perception latency can also
   // shorten a history. Only full histories are predicted.
@@ -107,7 +108,7 @@ const LiveTickOutput& LiveTicker::tick(std::int64_t t_ms, const TrackSet& tracks
     if (next == agents_.size()) throw RuntimeFailure("live: a sample of agent '" + s.agent + "' that was not asked for");
     if (static_cast<int>(s.history.size()) != windows_.history) continue;
     out_.vehicles.push_back(agent_vehicle_[next]);
-    if (kept != i) out_.samples[kept] = std::move(s);
+    if (kept != i) std::swap(out_.samples[kept], s);  // a swap, not a move: both keep buffers for the next tick
     ++kept;
   }
   out_.samples.resize(kept);

@@ -41,7 +41,39 @@ int find_point(const Track& track, std::int64_t t_ms) {
   return static_cast<int>(it - pts.begin());
 }
 
+// find_point of the time `back` steps before point `from`: the pieces have
+// a point every dt, so that is usually the point `back` places before, and
+// the binary search runs only when it is not. Same answer: times increase.
+int find_point_back(const Track& track, int from, int back, std::int64_t t_ms) {
+  const int guess = from - back;
+  const auto& pts = track.points;
+  if (guess >= 0 && pts[static_cast<std::size_t>(guess)].t_ms == t_ms &&
+      (guess == 0 || pts[static_cast<std::size_t>(guess - 1)].t_ms < t_ms)) {
+    return guess;
+  }
+  return find_point(track, t_ms);
+}
+
 Point2 position(const TrackPoint& p) { return {p.x, p.y}; }
+
+// `s` as Sample{} but keeping its buffers (strings, points, neighbours and
+// their histories), so that a live tick refills last tick's samples without
+// allocating (build_live_samples_into). Every field of Sample is here.
+void clear_sample(Sample& s) {
+  s.id.clear();
+  s.source.clear();
+  s.scene.clear();
+  s.agent.clear();
+  s.t = 0.0;
+  s.dt = Sample{}.dt;
+  s.history.clear();
+  s.future.clear();
+  s.heading = s.length = s.width = 0.0;
+  // s.neighbors kept: add_neighbors refills its Neighbor objects and drops the rest.
+  s.map.clear();
+  s.ego_future.reset();
+  s.regime.clear();
+}
 
 // The agent id before any "~k" suffix that marks the k-th piece of a split track.
 std::string base_agent(const std::string& agent) {
@@ -174,6 +206,7 @@ class SceneWindows {
  public:
   // The online sample of track `index` at `t` (build_live_samples); false
   // when the track has no point at the observation time.
+  // `s` is refilled in place (its buffers reused, clear_sample).
   bool make_live_sample(int index, std::int64_t t, Sample& s) const {
     const Track& tr = track(index);
     const std::int64_t t_obs = t - latency_ms_;
@@ -182,12 +215,12 @@ class SceneWindows {
     std::array<int, kMaxSteps> hist{};
     int n = 0;
     for (int k = 0; k < c_.history; ++k) {
-      const int idx = find_point(tr, t_obs - k * dt_ms_);
+      const int idx = find_point_back(tr, now, k, t_obs - k * dt_ms_);
       if (idx < 0) break;
       hist[n++] = idx;
     }
     const TrackPoint& p_now = tr.points[static_cast<std::size_t>(now)];
-    s = Sample{};
+    clear_sample(s);
     s.id = sample_id(tr.scene, tr.agent, t);
     s.source = tr.source;
     s.scene = tr.scene;
@@ -217,11 +250,18 @@ class SceneWindows {
     return grid_;
   }
 
+  // Sets s.neighbors to the neighbours of `self`, nearest first; the
+  // Neighbor objects already in it (a live sample's of the tick before,
+  // clear_sample) are refilled, so their buffers are reused.
   void add_neighbors(int self, const TrackPoint& p_now, std::int64_t t_obs, Sample& s) const {
     const auto it = at_time_.find(t_obs);
-    if (it == at_time_.end()) return;
+    if (it == at_time_.end()) {
+      s.neighbors.clear();
+      return;
+    }
     grid_at(t_obs, it->second).within(position(p_now), candidates_);
-    std::vector<std::tuple<double, const std::string*, PointRef>> near;
+    std::vector<std::tuple<double, const std::string*, PointRef>>& near = near_;
+    near.clear();
     for (const int k : candidates_) {
       const PointRef& other = it->second[static_cast<std::size_t>(k)];
       if (other.track == self) continue;
@@ -233,12 +273,16 @@ class SceneWindows {
       return std::get<0>(a) != std::get<0>(b) ? std::get<0>(a) < std::get<0>(b)
                                               : *std::get<1>(a) < *std::get<1>(b);
     });
+    s.neighbors.resize(near.size());
+    std::size_t used = 0;
     for (const auto& [d, agent, ref] : near) {
       const Track& tr = track(ref.track);
-      Neighbor nb;
+      // Every field of Neighbor is set here (a reused one holds last tick's values).
+      Neighbor& nb = s.neighbors[used++];
       nb.id = *agent;
+      nb.history.clear();
       for (int k = 0; k < c_.neighbor_history; ++k) {
-        const int idx = find_point(tr, t_obs - k * dt_ms_);
+        const int idx = find_point_back(tr, ref.point, k, t_obs - k * dt_ms_);
         if (idx < 0) break;
         nb.history.push_back(observed(ref.track, idx));
       }
@@ -248,7 +292,6 @@ class SceneWindows {
       nb.speed = speed_or_derived(tr, ref.point);
       nb.length = q.length.value_or(0.0);
       nb.width = q.width.value_or(0.0);
-      s.neighbors.push_back(std::move(nb));
     }
   }
 
@@ -278,6 +321,7 @@ class SceneWindows {
   mutable std::vector<Point2> grid_points_;
   mutable std::int64_t grid_time_ = std::numeric_limits<std::int64_t>::min();
   mutable std::vector<int> candidates_;
+  mutable std::vector<std::tuple<double, const std::string*, PointRef>> near_;  // add_neighbors' scratch
 };
 
 }  // namespace
@@ -381,16 +425,27 @@ std::vector<Sample> build_live_samples(const TrackSet& tracks, std::int64_t t_ms
                                        const std::vector<std::string>& agents, const WindowConfig& config,
                                        const WindowContext& context) {
   std::vector<Sample> out;
-  if (tracks.empty()) return out;
+  build_live_samples_into(tracks, t_ms, agents, config, context, out);
+  return out;
+}
+
+void build_live_samples_into(const TrackSet& tracks, std::int64_t t_ms, const std::vector<std::string>& agents,
+                             const WindowConfig& config, const WindowContext& context, std::vector<Sample>& out) {
+  if (tracks.empty()) {
+    out.clear();
+    return;
+  }
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < tracks.size(); ++i) index.emplace(tracks[i].agent, static_cast<int>(i));
   const SceneWindows scene(tracks, 0, tracks.size(), config, context);
-  Sample s;
+  std::size_t made = 0;
   for (const auto& agent : agents) {
     const auto it = index.find(agent);
-    if (it != index.end() && scene.make_live_sample(it->second, t_ms, s)) out.push_back(std::move(s));
+    if (it == index.end()) continue;
+    if (made == out.size()) out.emplace_back();
+    if (scene.make_live_sample(it->second, t_ms, out[made])) ++made;
   }
-  return out;
+  out.resize(made);  // an agent left out leaves the slot it was tried in to the next
 }
 
 nlohmann::ordered_json window_config_to_json(const WindowConfig& c) {

@@ -90,6 +90,13 @@ std::vector<Sample> build_samples(const TrackSet& tracks, const WindowConfig& co
 std::vector<Sample> build_live_samples(const TrackSet& tracks, std::int64_t t_ms,
                                        const std::vector<std::string>& agents, const WindowConfig& config,
                                        const WindowContext& context);
+// The same samples, into `out` (resized to them): the Samples already in it,
+// a tick before's, are refilled in place, their strings, points and
+// neighbours' buffers reused. In a city every vehicle has dozens of
+// neighbours; allocating them afresh every tick was most of the context
+// build (bench/README.md, "City scale", per-vehicle cost and congestion).
+void build_live_samples_into(const TrackSet& tracks, std::int64_t t_ms, const std::vector<std::string>& agents,
+                             const WindowConfig& config, const WindowContext& context, std::vector<Sample>& out);
 
 // The positions a perception stack would report for `track` (same length as
 // its points): truth + N(0, sigma^2) per axis, with dropped observations

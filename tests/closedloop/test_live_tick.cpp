@@ -1,12 +1,14 @@
 // trajfuse live's pure tick (closedloop/live_tick.hpp) on hand-built tracks:
 // who is predicted (full histories only, the radius around egos), what the
 // cv chain predicts (computed here from the points), the egos' warnings,
-// and the predictions file's lines.
+// and the predictions file's lines; a ticker that reuses last tick's
+// samples gives, tick after tick, the samples and predictions of a fresh one.
 #include <gtest/gtest.h>
 
 #include <sstream>
 
 #include "closedloop/live_tick.hpp"
+#include "predictor/sample.hpp"
 #include "predictor/zstd_stream.hpp"
 
 namespace trajfuse::sim {
@@ -113,6 +115,62 @@ TEST(LiveTick, ThePredictionsFileIsAZstdStreamWithAHeaderLine) {
   EXPECT_TRUE(r.at_frame_end());
   EXPECT_EQ(text.substr(0, text.find('\n')), R"({"format":"trajfuse.live_predictions/1","variant":"cv"})");
   EXPECT_NE(text.find(R"({"t":0,"id":"a","track":"a","future":[[5,0],)"), std::string::npos) << text;
+}
+
+// Lanes for the vehicles west of x = 40 only, so a reused sample must lose its lanes.
+class WestLanes : public MapProvider {
+ public:
+  std::vector<LaneCenterline> lanes_ahead(const TrackPoint& now) const override {
+    if (now.x >= 40.0) return {};
+    return {LaneCenterline{"w" + std::to_string(static_cast<int>(now.y)), {{now.x, now.y}, {now.x + 20, now.y}}}};
+  }
+};
+
+TEST(LiveTick, ReusedSamplesAreAFreshTickersTickAfterTick) {
+  PredictorConfig pc;
+  WindowConfig w;
+  WindowContext ctx;  // noise, drops and a latency: every field of a sample in play
+  ctx.seed = 3;
+  ctx.perception.position_sigma = 0.2;
+  ctx.perception.drop_probability = 0.1;
+  ctx.perception.latency = 0.5;
+  const WestLanes lanes;
+  auto make = [&] {
+    LiveTicker t(std::make_unique<OnlineChain>(OnlineVariant::ekf_mean, pc, nullptr, std::nullopt), w, ctx,
+                 WarningConfig{}, LiveSelection{});
+    t.set_map(&lanes);
+    return t;
+  };
+  LiveTicker reused = make();
+  // Dense, sparse, denser, empty, medium: neighbour lists grow and shrink,
+  // vehicles come, go and have short histories.
+  const std::vector<int> crowd = {14, 3, 25, 0, 9, 18};
+  for (std::size_t k = 0; k < crowd.size(); ++k) {
+    const std::int64_t now = (30 + static_cast<std::int64_t>(k)) * kTick;
+    TrackSet tracks;
+    std::vector<std::string> vehicles;
+    for (int i = 0; i < crowd[k]; ++i) {
+      const int points = 6 + (i * 5 + static_cast<int>(k)) % 6;  // 6 to 11: some too short
+      tracks.push_back(track("v" + std::to_string((i * 7 + static_cast<int>(k)) % 31), points, now, 6.0 * (i % 9),
+                             4.0 * (i / 9), 3.0 + i % 4, 0.2 * (i % 3)));
+      if (i % 4 == 1) tracks.back().points.back().heading.reset();  // derived from the points
+      vehicles.push_back(tracks.back().agent);
+    }
+    LiveTicker fresh = make();
+    const LiveTickOutput& a = reused.tick(now, tracks, vehicles);
+    const LiveTickOutput& b = fresh.tick(now, tracks, vehicles);
+    ASSERT_EQ(a.samples.size(), b.samples.size()) << "tick " << k;
+    ASSERT_EQ(a.vehicles, b.vehicles) << "tick " << k;
+    std::size_t neighbours = 0;
+    for (std::size_t i = 0; i < a.samples.size(); ++i) {
+      EXPECT_EQ(sample_to_json(a.samples[i]).dump(), sample_to_json(b.samples[i]).dump()) << "tick " << k << " sample " << i;
+      EXPECT_TRUE(a.predictions[i].future == b.predictions[i].future) << "tick " << k << " sample " << i;
+      neighbours += a.samples[i].neighbors.size();
+    }
+    if (crowd[k] >= 9) {
+      EXPECT_GT(neighbours, 0u) << "tick " << k;
+    }
+  }
 }
 
 }  // namespace
