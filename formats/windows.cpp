@@ -6,7 +6,9 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <string_view>
 #include <tuple>
+#include <unordered_map>
 
 #include "formats/neighbor_grid.hpp"
 #include "predictor/errors.hpp"
@@ -435,7 +437,11 @@ void build_live_samples_into(const TrackSet& tracks, std::int64_t t_ms, const st
     out.clear();
     return;
   }
-  std::map<std::string, int> index;
+  // Hashed, not ordered: a city tick has thousands of agents, and an ordered
+  // map's log N string compares made the per-vehicle cost grow with N.
+  // emplace keeps the first track of an agent, as the ordered map did.
+  std::unordered_map<std::string_view, int> index;
+  index.reserve(tracks.size());
   for (std::size_t i = 0; i < tracks.size(); ++i) index.emplace(tracks[i].agent, static_cast<int>(i));
   const SceneWindows scene(tracks, 0, tracks.size(), config, context);
   std::size_t made = 0;
