@@ -107,6 +107,7 @@ FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline
     }
     r.id = s.id;
     std::copy(result.weights.begin(), result.weights.end(), r.weights.begin());
+    r.weight_count = result.count;
     r.fused = result.fused;
     r.baseline = c0;
     out.records.push_back(std::move(r));

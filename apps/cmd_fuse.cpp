@@ -123,7 +123,8 @@ int run_fuse(const FuseOptions& opt) {
     const Trajectory& c0 = matched[i]->most_probable();
     nlohmann::ordered_json j;
     j["id"] = samples[i].id;
-    j["weights"] = r.weights;
+    const auto w = r.used_weights();
+    j["weights"] = std::vector<double>(w.begin(), w.end());
     j["fused"] = trajectory_to_json(r.fused);
     j["baseline"] = trajectory_to_json(c0);
     if (opt.all_modes) {

@@ -69,7 +69,7 @@ int run_train_fusion(const TrainFusionOptions& opt) {
     std::printf("train-fusion: %d training, %d held-out samples, %d features, network %d",
                 train_set.size(), heldout_set.size(), builder.layout().length(), builder.layout().length());
     for (int h : config.hidden) std::printf(" -> %d", h);
-    std::printf(" -> %d, %d epochs, batch %d, %d thread(s)\n", kNumFusionCandidates, config.epochs,
+    std::printf(" -> %d, %d epochs, batch %d, %d thread(s)\n", builder.layout().candidates(), config.epochs,
                 config.batch_size, config.threads);
   }
   std::vector<double> epoch_seconds;

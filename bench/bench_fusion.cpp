@@ -98,15 +98,17 @@ BENCHMARK(BM_FuseBatch)->Arg(32)->Arg(256);
 // The extended variant (docs/fusion.md "Variants"; the default of
 // configs/fusion.yaml): 106 inputs (the leader block), the standstill gate,
 // and one leader 20 m ahead of every agent, so the leader search runs.
-FusionModel extended_inference_model() {
+// follow: with the follow candidate (a seventh output, the IDM rollout).
+FusionModel extended_inference_model(bool follow) {
   FusionModel model;
   model.fusion.variant = FusionVariant::kExtended;
+  model.fusion.extended.follow.enabled = follow;
   const TrainingData& data = training_data();
   model.stats = FeatureStats::compute(data.train.features, model.fusion.std_floor);
   const int length = model.layout().length();
   model.stats.mean.resize(static_cast<std::size_t>(length), 0.0);
   model.stats.std.resize(static_cast<std::size_t>(length), 1.0);
-  model.network = DenseNetwork<double>({length, 128, 128, 6});
+  model.network = DenseNetwork<double>({length, 128, 128, model.layout().candidates()});
   model.network.initialize(7);
   return model;
 }
@@ -124,10 +126,10 @@ std::vector<Neighbor> leader_ahead(const Sample& s) {
 }
 
 // Arg: agents per call.
-void BM_FuseBatchExtended(benchmark::State& state) {
+void fuse_batch_extended(benchmark::State& state, bool follow) {
   const auto n = static_cast<std::size_t>(state.range(0));
   test::SyntheticSet set = test::make_synthetic_set("bench", static_cast<int>(n), 3);
-  FusionPipeline pipeline(extended_inference_model());
+  FusionPipeline pipeline(extended_inference_model(follow));
   std::vector<HistoryView> histories;
   std::vector<const Trajectory*> baselines;
   std::vector<std::vector<Neighbor>> neighbours;
@@ -145,7 +147,12 @@ void BM_FuseBatchExtended(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
+void BM_FuseBatchExtended(benchmark::State& state) { fuse_batch_extended(state, false); }
 BENCHMARK(BM_FuseBatchExtended)->Arg(32)->Arg(256);
+// The same with the follow candidate: every agent has a leader, so every
+// agent runs the IDM rollout (30 Euler steps) and a second leader search.
+void BM_FuseBatchFollow(benchmark::State& state) { fuse_batch_extended(state, true); }
+BENCHMARK(BM_FuseBatchFollow)->Arg(32)->Arg(256);
 
 // Training of the extended variant at the paper's scale (leader block of
 // zeros-or-values from the synthetic set, no regime balance). Arg: epochs.

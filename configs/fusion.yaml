@@ -24,6 +24,17 @@ extended:
     max_heading_difference: 0.785
     end_margin: 2.0
     lookahead: 20.0    # m
+  follow:              # a seventh candidate: the IDM's speed behind the leader (docs/fusion.md
+    enabled: true      # "The follow candidate"; checkpoint format 3)
+    accel: 1.5         # m/s^2, IDM maximum acceleration a
+    decel: 2.0         # m/s^2, IDM comfortable deceleration b
+    time_headway: 1.2  # s, IDM desired time gap T
+    min_gap: 2.0       # m, IDM jam distance s0
+    max_decel: 9.0     # m/s^2, clip of the IDM's deceleration
+    min_desired_speed: 1.0  # m/s, floor of v0 = max(v, v_lead, this)
+    substeps: 5        # Euler steps per 0.5 s
+  objective:           # the extended variant's own guard weight (training only; absent:
+    l_guard: 0.25      # objective.l_guard below, which stays the paper's)
   regime_balance: 0.0  # sample weights (N / (R n_r))^balance by regime; 0: none
 features:
   frame: heading       # heading: origin q_now, +x along the EKF heading; translate: world axes

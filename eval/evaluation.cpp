@@ -1,5 +1,6 @@
 #include "eval/evaluation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -290,6 +291,11 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
   const std::size_t f_ade = t.add_column("fused_ade"), f_fde = t.add_column("fused_fde");
   for (int k = 0; k < kNumFusionCandidates; ++k) kstar[k] = t.add_column("kstar_" + std::string(kCandidateNames[k]));
   for (int k = 0; k < kNumFusionCandidates; ++k) weight[k] = t.add_column("w_" + std::string(kCandidateNames[k]));
+  // The extended variant's follow candidate: its weight only (evaluate does
+  // not rebuild the candidate, so it has no ADE or k* columns here).
+  const bool has_follow = std::any_of(fused.records.begin(), fused.records.end(),
+                                      [](const FusedRecord& r) { return r.weight_count > kNumFusionCandidates; });
+  const std::size_t w_follow = has_follow ? t.add_column("w_follow") : 0;
   std::array<std::size_t, kNumModes> pi{};
   for (int m = 0; m < kNumModes; ++m) pi[m] = t.add_column("pi_" + std::string(kModeNames[m]));
   const std::size_t ekf_beats = t.add_column("ekf_beats_baseline");
@@ -357,6 +363,7 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
       t.values[cand_fde[k]][i] = d[k].fde;
       t.values[weight[k]][i] = f.weights[k];
     }
+    if (has_follow) t.values[w_follow][i] = f.weights[kNumFusionCandidates];
     const Displacement dbar = displacement(cbar, s.future);
     t.values[cbar_ade][i] = dbar.ade;
     t.values[cbar_fde][i] = dbar.fde;

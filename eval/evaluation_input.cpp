@@ -299,10 +299,12 @@ FusedRecord parse_fused_record(std::string_view line) {
       has_id = true;
     } else if (key == "weights") {
       c.numbers("weights", weights);
-      if (weights.size() != kNumFusionCandidates) {
-        c.fail("field 'weights' must hold 6 numbers (C_0..C_5)");
+      if (weights.size() != kNumFusionCandidates && weights.size() != kMaxFusionCandidates) {
+        c.fail("field 'weights' must hold 6 numbers (C_0..C_5) or 7 (and the follow candidate)");
       }
+      r.weights.fill(0.0);
       for (std::size_t k = 0; k < weights.size(); ++k) r.weights[k] = weights[k];
+      r.weight_count = static_cast<int>(weights.size());
       has_weights = true;
     } else if (key == "fused") {
       c.trajectory("fused", r.fused);

@@ -38,12 +38,14 @@ struct EvalSample {
 
 // kNumFusionCandidates (C_0 and C_1..C_5) comes from predictor/features.hpp.
 
-// One record of `trajfuse fuse`: {"id", "weights": [6], "fused": [T][2], "baseline": [T][2]},
+// One record of `trajfuse fuse`: {"id", "weights": [6 or 7], "fused": [T][2], "baseline": [T][2]}
+// (7: the extended variant's follow candidate is the last),
 // with `fuse --all-modes` also "modes": [K][T][2] (every baseline mode fused)
 // and "probs": [K] (the baseline's).
 struct FusedRecord {
   std::string id;
-  std::array<double, kNumFusionCandidates> weights{};
+  std::array<double, kMaxFusionCandidates> weights{};  // unused entries 0
+  int weight_count = kNumFusionCandidates;
   Trajectory fused;
   Trajectory baseline;
   std::vector<Trajectory> modes;  // empty: a top-1 record

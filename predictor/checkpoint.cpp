@@ -14,9 +14,10 @@ namespace {
 using Json = nlohmann::ordered_json;
 using Reader = JsonFieldReader;
 
-std::vector<std::string> candidate_names() {
+std::vector<std::string> candidate_names(const FeatureLayout& layout) {
   std::vector<std::string> names = {"baseline"};
   for (auto m : kModeNames) names.emplace_back(m);
+  if (layout.extra > 0) names.emplace_back("follow");
   return names;
 }
 
@@ -39,6 +40,7 @@ nlohmann::ordered_json layout_to_json(const FeatureLayout& l, const FusionConfig
     offset += kLeaderContextSize;
   }
   if (fusion.map_context()) add("map_context", offset, kMapContextSize);
+  if (l.extra > 0) add("follow_minus_baseline", l.follow_offset(), l.trajectory_size());
   return blocks;
 }
 
@@ -68,7 +70,9 @@ nlohmann::ordered_json fusion_provenance(const PredictorConfig& predictor, const
 std::string checkpoint_to_text(const FusionModel& m) {
   const FeatureLayout layout = m.layout();
   nlohmann::ordered_json j;
-  j["format"] = m.fusion.is_paper() ? kFusionCheckpointFormat : kFusionCheckpointFormatExtended;
+  j["format"] = m.fusion.is_paper()            ? kFusionCheckpointFormat
+                : m.fusion.follow_candidate() ? kFusionCheckpointFormatFollow
+                                              : kFusionCheckpointFormatExtended;
   j["provenance"] = m.provenance;
   j["config"] = fusion_configs_to_json(m.predictor, m.fusion);
 
@@ -85,7 +89,7 @@ std::string checkpoint_to_text(const FusionModel& m) {
   nlohmann::ordered_json network;
   network["hidden_activation"] = "relu";
   network["output"] = "softmax";
-  network["candidates"] = candidate_names();
+  network["candidates"] = candidate_names(layout);
   network["layers"] = dense_layers_to_json(m.network);
   j["network"] = std::move(network);
 
@@ -118,7 +122,8 @@ std::string checkpoint_to_text(const FusionModel& m) {
 
 FusionModel checkpoint_from_text(const std::string& text, const std::string& name) {
   const Json j = open_sealed(text, name,
-                             std::vector<std::string>{kFusionCheckpointFormat, kFusionCheckpointFormatExtended});
+                             std::vector<std::string>{kFusionCheckpointFormat, kFusionCheckpointFormatExtended,
+                                                      kFusionCheckpointFormatFollow});
   Reader r(name);
   FusionModel m;
   m.provenance = r.object(j, "provenance", "");
@@ -127,13 +132,20 @@ FusionModel checkpoint_from_text(const std::string& text, const std::string& nam
                                            name + ": config.predictor");
   const Json& fusion = r.object(config, "fusion", "config");
   // Format 1 predates variants: its config has no `variant` and is the paper.
-  const bool extended_format = r.string(j, "format", "") == kFusionCheckpointFormatExtended;
+  const std::string format = r.string(j, "format", "");
+  const bool follow_format = format == kFusionCheckpointFormatFollow;
+  const bool extended_format = follow_format || format == kFusionCheckpointFormatExtended;
   if (extended_format != fusion.contains("variant")) {
-    r.fail("config.fusion.variant", extended_format ? "is required in format 2" : "is not allowed in format 1");
+    r.fail("config.fusion.variant", extended_format ? "is required in formats 2 and 3" : "is not allowed in format 1");
   }
   m.fusion = fusion_config_from_yaml(fusion.dump(), name + ": config.fusion", FusionVariant::kPaper);
   if (extended_format == m.fusion.is_paper()) {
-    r.fail("config.fusion.variant", "disagrees with the format (1: paper, 2: extended)");
+    r.fail("config.fusion.variant", "disagrees with the format (1: paper, 2 and 3: extended)");
+  }
+  // Format 3 is format 2 plus the follow candidate, and only that.
+  if (follow_format != m.fusion.follow_candidate()) {
+    r.fail("config.fusion.extended.follow.enabled",
+           follow_format ? "must be true in format 3" : "is only allowed in format 3");
   }
   const FeatureLayout layout = m.layout();
 
@@ -166,7 +178,7 @@ FusionModel checkpoint_from_text(const std::string& text, const std::string& nam
   const Json& layers = r.get(network, "layers", "network");
   std::vector<int> sizes = {layout.length()};
   sizes.insert(sizes.end(), m.fusion.hidden.begin(), m.fusion.hidden.end());
-  sizes.push_back(kNumFusionCandidates);
+  sizes.push_back(layout.candidates());
   m.network = dense_layers_from_json(layers, sizes, r, "network.layers");
 
   const Json& training = r.object(j, "training", "");

@@ -19,6 +19,9 @@ namespace trajfuse {
 // a build that predates it refuses it on the format line (exit 2).
 inline constexpr const char* kFusionCheckpointFormat = "trajfuse.fusion-checkpoint/1";
 inline constexpr const char* kFusionCheckpointFormatExtended = "trajfuse.fusion-checkpoint/2";
+// Format 2 with the follow candidate (a seventh output): a build that knows
+// only formats 1 and 2 refuses it on its `format` line.
+inline constexpr const char* kFusionCheckpointFormatFollow = "trajfuse.fusion-checkpoint/3";
 
 // Provenance of a model trained now: trajfuse version, git commit, build type,
 // the hash of the resolved configs, the seed, and `inputs` (caller's record of

@@ -35,7 +35,8 @@ FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame fr
 }
 
 FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame,
-                               const LeaderContextConfig* leader, const MapContextConfig* map)
+                               const LeaderContextConfig* leader, const MapContextConfig* map,
+                               const FollowCandidateConfig* follow, const LeaderContextConfig* follow_search)
     : FeatureBuilder(predictor, frame) {
   if (leader) {
     leader_ = true;
@@ -46,6 +47,13 @@ FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame fr
     map_ = true;
     map_config_ = *map;
     layout_.context += kMapContextSize;
+  }
+  if (follow) {
+    if (!follow_search) throw InputError("the follow candidate needs the leader search rules");
+    follow_ = true;
+    follow_config_ = *follow;
+    follow_search_ = *follow_search;
+    layout_.extra = 1;
   }
 }
 
@@ -112,27 +120,36 @@ bool is_standing(HistoryView history, const StandstillGateConfig& gate, double d
   return true;
 }
 
-void leader_features(const LeaderContextConfig& c, const Point2& now, double heading, double speed, double dt,
-                     const AgentContext* context, std::span<double> out) {
-  std::fill(out.begin(), out.end(), 0.0);
-  if (!context) return;
+LeaderMatch find_leader(const LeaderContextConfig& c, const Point2& now, double heading,
+                        const AgentContext* context) {
+  LeaderMatch m;
+  if (!context) return m;
   // The lane corridor is judged in the heading frame whatever feature_frame is.
   const FrameTransform frame = make_feature_frame(FeatureFrame::kHeading, now, heading);
-  const Neighbor* leader = nullptr;
   double best_x = 0.0;
   for (const Neighbor& nb : context->neighbors) {
     if (nb.history.empty()) continue;
     const Point2 p = frame.to_local(nb.history.back());
     if (!(p.x() > 0.0 && p.x() <= c.range && std::abs(p.y()) <= c.lane_half_width)) continue;
     if (std::abs(wrap_angle(nb.heading - heading)) > c.max_heading_difference) continue;
-    if (!leader || p.x() < best_x) {
-      leader = &nb;
+    if (!m.nb || p.x() < best_x) {
+      m.nb = &nb;
       best_x = p.x();
     }
   }
-  if (!leader) return;
-  const double gap = best_x - 0.5 * (context->length + leader->length);
-  const double along = leader->speed * std::cos(wrap_angle(leader->heading - heading));
+  if (!m.nb) return m;
+  m.gap = best_x - 0.5 * (context->length + m.nb->length);
+  m.along = m.nb->speed * std::cos(wrap_angle(m.nb->heading - heading));
+  return m;
+}
+
+void leader_features(const LeaderContextConfig& c, const Point2& now, double heading, double speed, double dt,
+                     const AgentContext* context, std::span<double> out) {
+  std::fill(out.begin(), out.end(), 0.0);
+  const LeaderMatch m = find_leader(c, now, heading, context);
+  if (!m.nb) return;
+  const double gap = m.gap;
+  const double along = m.along;
   const double closing = speed - along;
   // Constant deceleration that cancels the closing speed within the gap.
   const double required =
@@ -142,7 +159,7 @@ void leader_features(const LeaderContextConfig& c, const Point2& now, double hea
   out[2] = along;
   out[3] = closing;
   out[4] = required;
-  const auto& h = leader->history;
+  const auto& h = m.nb->history;
   const std::size_t n = h.size();
   if (n >= 4) {
     // Speed of the last step minus that two steps earlier, over 2 dt.
@@ -198,10 +215,26 @@ void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, F
     map_features(map_config_, history.back(), in.ekf.state[UnicycleModel::THETA], context,
                  features.subspan(offset, kMapContextSize));
   }
+  if (follow_) {
+    // C_{M+1}: behind the leader the IDM's speed; no leader: the CV candidate.
+    const int k = kNumModes + 1;
+    const LeaderMatch m = find_leader(follow_search_, history.back(), in.ekf.state[UnicycleModel::THETA], context);
+    if (m.nb) {
+      follow_candidate(follow_config_, in.ekf.state, FollowLeader{m.gap, m.along}, generator_.config().dt, horizon,
+                       in.world[k]);
+    } else {
+      in.world[k] = in.world[1];
+    }
+    to_local(in.frame, in.world[k], horizon, in.local[k]);
+    const double* ck = in.local[k].data();
+    const double* c0 = in.local[0].data();
+    const auto base = static_cast<std::size_t>(layout_.follow_offset());
+    for (int j = 0; j < layout_.trajectory_size(); ++j) features[base + j] = ck[j] - c0[j];
+  }
 }
 
 void assemble_features(const FeatureLayout& layout,
-                       const std::array<Trajectory, kNumFusionCandidates>& local,
+                       const std::array<Trajectory, kMaxFusionCandidates>& local,
                        const std::array<double, kNumModes>& mode_probs,
                        const std::array<double, kMotionSummarySize>& motion_summary,
                        std::span<double> phi) {

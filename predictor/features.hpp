@@ -10,14 +10,18 @@
 #include <string>
 #include <vector>
 
+#include "predictor/follow_candidate.hpp"
 #include "predictor/mode_candidates.hpp"
 #include "predictor/sample.hpp"
 #include "predictor/types.hpp"
 
 namespace trajfuse {
 
-// Candidates fused: C_0 (baseline) and the EKF modes C_1..C_M.
+// Candidates fused: C_0 (baseline) and the EKF modes C_1..C_M (the paper);
+// the extended variant may add the follow candidate C_{M+1}
+// (follow_candidate.hpp), hence room for one more.
 inline constexpr int kNumFusionCandidates = kNumModes + 1;
+inline constexpr int kMaxFusionCandidates = kNumFusionCandidates + 1;
 inline constexpr int kMotionSummarySize = 5;
 
 enum class FeatureFrame { kHeading, kTranslate };
@@ -83,6 +87,17 @@ struct AgentContext {
 };
 inline AgentContext agent_context(const Sample& s) { return AgentContext{s.length, s.neighbors, s.map}; }
 
+// The leader of LeaderContextConfig's search (the nearest neighbour ahead in
+// the lane corridor of the heading frame at `now`): the neighbour, its
+// bumper-to-bumper gap and its speed along `heading`. nb == nullptr: none.
+struct LeaderMatch {
+  const Neighbor* nb = nullptr;
+  double gap = 0.0;
+  double along = 0.0;
+};
+LeaderMatch find_leader(const LeaderContextConfig& config, const Point2& now, double heading,
+                        const AgentContext* context);
+
 // True when each of the last `steps` history steps is shorter than speed * dt.
 bool is_standing(HistoryView history, const StandstillGateConfig& gate, double dt);
 
@@ -103,6 +118,7 @@ struct FeatureLayout {
   int horizon = 6;
   int modes = kNumModes;
   int context = 0;  // kLeaderContextSize with leader context + kMapContextSize with map context
+  int extra = 0;    // candidates beyond C_0..C_M: 1 with the follow candidate, whose C - C_0 ends phi
 
   int trajectory_size() const { return 2 * horizon; }
   int baseline_offset() const { return 0; }
@@ -113,7 +129,10 @@ struct FeatureLayout {
   int onehot_offset() const { return probs_offset() + modes; }
   int summary_offset() const { return onehot_offset() + modes; }
   int context_offset() const { return summary_offset() + kMotionSummarySize; }
-  int length() const { return context_offset() + context; }
+  int follow_offset() const { return context_offset() + context; }
+  int length() const { return follow_offset() + extra * trajectory_size(); }
+  // The network's outputs: C_0, the M modes and the extra candidates.
+  int candidates() const { return modes + 1 + extra; }
 };
 
 // The feature frame: origin at q_now, +x along the EKF heading (heading) or
@@ -136,12 +155,13 @@ struct FrameTransform {
 FrameTransform make_feature_frame(FeatureFrame frame, const Point2& now, double heading);
 
 // Everything fusion needs about one agent: the EKF output, the frame, and the
-// candidates C_0..C_M in both frames. Fixed capacity, no allocation.
+// candidates C_0..C_M (and the follow candidate C_{M+1} when the layout has
+// it) in both frames. Fixed capacity, no allocation.
 struct FusionInputs {
   CandidateSet ekf;
   FrameTransform frame;
-  std::array<Trajectory, kNumFusionCandidates> world;  // C_0..C_M, world frame
-  std::array<Trajectory, kNumFusionCandidates> local;  // the same in the feature frame
+  std::array<Trajectory, kMaxFusionCandidates> world;  // C_0..C_M(+1), world frame
+  std::array<Trajectory, kMaxFusionCandidates> local;  // the same in the feature frame
 };
 
 // History + baseline -> EKF candidates -> feature frame -> phi (unstandardised).
@@ -150,8 +170,11 @@ class FeatureBuilder {
   FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame);
   // With the leader and/or map blocks appended, in that order (extended
   // variant; a null config leaves its block out).
+  // `follow` adds the follow candidate; its leader is found with `leader`'s
+  // search rules (required then, whether or not the leader block is on).
   FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame, const LeaderContextConfig* leader,
-                 const MapContextConfig* map);
+                 const MapContextConfig* map, const FollowCandidateConfig* follow = nullptr,
+                 const LeaderContextConfig* follow_search = nullptr);
 
   // history: config.history finite points; baseline: config.horizon points.
   // Throws InputError otherwise. Fills `inputs` and writes phi into
@@ -179,12 +202,15 @@ class FeatureBuilder {
   LeaderContextConfig leader_config_;
   bool map_ = false;
   MapContextConfig map_config_;
+  bool follow_ = false;
+  FollowCandidateConfig follow_config_;
+  LeaderContextConfig follow_search_;
 };
 
 // phi from candidates already in the feature frame (C_0..C_M), the mode
 // probabilities and the motion summary. Exposed for tests.
 void assemble_features(const FeatureLayout& layout,
-                       const std::array<Trajectory, kNumFusionCandidates>& local,
+                       const std::array<Trajectory, kMaxFusionCandidates>& local,
                        const std::array<double, kNumModes>& mode_probs,
                        const std::array<double, kMotionSummarySize>& motion_summary,
                        std::span<double> features);

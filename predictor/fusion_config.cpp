@@ -1,5 +1,7 @@
 #include "predictor/fusion_config.hpp"
 
+#include <cmath>
+
 #include "predictor/config_keys.hpp"
 #include "predictor/errors.hpp"
 
@@ -29,6 +31,14 @@ void declare_keys(ConfigKeys& k, FusionConfig& c) {
       .add("extended.map.max_heading_difference", e.map.max_heading_difference, {heading})
       .add("extended.map.end_margin", e.map.end_margin, {non_negative()})
       .add("extended.map.lookahead", e.map.lookahead, {positive()})
+      .add("extended.follow.enabled", e.follow.enabled)
+      .add("extended.follow.accel", e.follow.accel, {positive()})
+      .add("extended.follow.decel", e.follow.decel, {positive()})
+      .add("extended.follow.time_headway", e.follow.time_headway, {non_negative()})
+      .add("extended.follow.min_gap", e.follow.min_gap, {non_negative()})
+      .add("extended.follow.max_decel", e.follow.max_decel, {positive()})
+      .add("extended.follow.min_desired_speed", e.follow.min_desired_speed, {positive()})
+      .add("extended.follow.substeps", e.follow.substeps, {between(1, 100)})
       .add("extended.regime_balance", e.regime_balance, {closed_unit()})
       .add("features.std_floor", c.std_floor, {positive()})
       .add("network.hidden", c.hidden, {rule([](double h) { return h >= 1 && h <= 4096; },
@@ -65,6 +75,13 @@ FusionConfig from_node(const YAML::Node& root_node, const std::string& name,
       features.fail(key, std::string("is invalid: ") + e.what());
     }
   });
+  keys.add_custom("extended.objective.l_guard", [&](YamlMap& objective, const std::string& key) {
+    if (!objective.has(key)) return;  // absent: objective.l_guard
+    double v = 0.0;
+    objective.read(key, v);
+    if (!(v >= 0.0 && std::isfinite(v))) objective.fail(key, "must be a finite number >= 0");
+    c.extended.l_guard = v;
+  });
   keys.read(root_node, name);
   c.variant = variant == "paper" ? FusionVariant::kPaper : FusionVariant::kExtended;
   c.validate(name);
@@ -81,6 +98,9 @@ void FusionConfig::validate(const std::string& where) const {
   declare_keys(keys, copy);
   keys.validate(where);
   if (hidden.empty()) throw InputError(where + ": key 'network.hidden' must list at least one hidden layer size");
+  if (extended.l_guard && !(*extended.l_guard >= 0.0 && std::isfinite(*extended.l_guard))) {
+    throw InputError(where + ": key 'extended.objective.l_guard' must be a finite number >= 0");
+  }
 }
 
 FusionConfig load_fusion_config(const std::string& path) {
@@ -139,6 +159,17 @@ nlohmann::ordered_json fusion_config_to_json(const FusionConfig& c) {
         {"end_margin", e.map.end_margin},
         {"lookahead", e.map.lookahead}}},
       {"regime_balance", e.regime_balance}};
+  if (e.follow.enabled) {
+    j["extended"]["follow"] = {{"enabled", true},
+                               {"accel", e.follow.accel},
+                               {"decel", e.follow.decel},
+                               {"time_headway", e.follow.time_headway},
+                               {"min_gap", e.follow.min_gap},
+                               {"max_decel", e.follow.max_decel},
+                               {"min_desired_speed", e.follow.min_desired_speed},
+                               {"substeps", e.follow.substeps}};
+  }
+  if (e.l_guard) j["extended"]["objective"] = {{"l_guard", *e.l_guard}};
   return j;
 }
 

@@ -4,6 +4,7 @@
 // configs/fusion.yaml states them again for users, and a test checks that the
 // two agree.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,15 @@ struct ExtendedFusionConfig {
   StandstillGateConfig standstill_gate;
   LeaderContextConfig leader;
   MapContextConfig map;
+  // The follow candidate (follow_candidate.hpp): a seventh candidate, found
+  // with `leader`'s search rules. Written into checkpoints only when enabled
+  // (format 3), so format-2 files stay byte for byte what they were.
+  FollowCandidateConfig follow;
+  // Training only: the guard weight of the extended variant's objective, in
+  // place of objective.l_guard, so that `variant: paper` in the same file is
+  // still the paper's objective. Absent: objective.l_guard. Written into
+  // checkpoints only when set.
+  std::optional<double> l_guard;
   // Sample weights (N / (R n_r))^regime_balance by the truth-labelled regime
   // of method.md section 9 (the samples' `regime`), normalised to mean 1:
   // 0 = every sample alike (the paper), 1 = every regime alike.
@@ -46,7 +56,15 @@ struct FusionConfig {
   bool standstill_gate() const { return !is_paper() && extended.standstill_gate.enabled; }
   bool leader_context() const { return !is_paper() && extended.leader.enabled; }
   bool map_context() const { return !is_paper() && extended.map.enabled; }
+  bool follow_candidate() const { return !is_paper() && extended.follow.enabled; }
   double regime_balance() const { return is_paper() ? 0.0 : extended.regime_balance; }
+  // The objective training uses: `objective`, with the extended variant's
+  // own guard weight when it has one.
+  FusionObjectiveConfig training_objective() const {
+    FusionObjectiveConfig o = objective;
+    if (!is_paper() && extended.l_guard) o.l_guard = *extended.l_guard;
+    return o;
+  }
   // Section 6.
   FeatureFrame frame = FeatureFrame::kHeading;
   double std_floor = 1e-6;

@@ -120,7 +120,8 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
   FusionDataset d;
   d.layout = layout;
   d.features.resize(layout.length(), n);
-  d.candidates.resize(traj * kNumFusionCandidates, n);
+  const int candidates = layout.candidates();
+  d.candidates.resize(traj * candidates, n);
   d.targets.resize(traj, n);
   d.baseline_loss.resize(n);
   d.oracle.resize(n);
@@ -142,7 +143,7 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
     } catch (const InputError& e) {
       throw InputError(name + ": sample '" + s.id + "': " + e.what());
     }
-    for (int k = 0; k < kNumFusionCandidates; ++k) {
+    for (int k = 0; k < candidates; ++k) {
       for (int j = 0; j < traj; ++j) d.candidates(k * traj + j, i) = inputs.local[k].data()[j];
     }
     for (int t = 0; t < layout.horizon; ++t) {

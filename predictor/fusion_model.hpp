@@ -38,14 +38,15 @@ struct FusionModel {
   PredictorConfig predictor;
   FusionConfig fusion;
   FeatureStats stats;
-  DenseNetwork<double> network;  // phi (standardised) -> M+1 logits
+  DenseNetwork<double> network;  // phi (standardised) -> layout().candidates() logits
   TrainingSummary training;
   nlohmann::ordered_json provenance = nlohmann::ordered_json::object();
 
   FeatureLayout layout() const {
     return FeatureLayout{predictor.horizon, kNumModes,
                          (fusion.leader_context() ? kLeaderContextSize : 0) +
-                             (fusion.map_context() ? kMapContextSize : 0)};
+                             (fusion.map_context() ? kMapContextSize : 0),
+                         fusion.follow_candidate() ? 1 : 0};
   }
 };
 
@@ -54,7 +55,8 @@ struct FusionModel {
 inline FeatureBuilder make_feature_builder(const PredictorConfig& predictor, const FusionConfig& fusion) {
   if (fusion.is_paper()) return FeatureBuilder(predictor, fusion.frame);
   return FeatureBuilder(predictor, fusion.frame, fusion.leader_context() ? &fusion.extended.leader : nullptr,
-                        fusion.map_context() ? &fusion.extended.map : nullptr);
+                        fusion.map_context() ? &fusion.extended.map : nullptr,
+                        fusion.follow_candidate() ? &fusion.extended.follow : nullptr, &fusion.extended.leader);
 }
 
 }  // namespace trajfuse

@@ -18,10 +18,11 @@ FusionPipeline::FusionPipeline(FusionModel model)
       vector_forward_(model_.network),
       batch_forward_(model_.network) {
   const int length = builder_.layout().length();
-  if (model_.network.input_size() != length || model_.network.output_size() != kNumFusionCandidates ||
+  const int candidates = builder_.layout().candidates();
+  if (model_.network.input_size() != length || model_.network.output_size() != candidates ||
       model_.stats.size() != length) {
     throw InputError("fusion model does not match its feature layout (" + std::to_string(length) +
-                     " features, " + std::to_string(kNumFusionCandidates) + " candidates)");
+                     " features, " + std::to_string(candidates) + " candidates)");
   }
   features_.setZero(length, 1);
   batch_inputs_.resize(kBatchBlock);
@@ -37,14 +38,17 @@ bool FusionPipeline::gated(HistoryView history) const {
 void FusionPipeline::finish(const FusionInputs& inputs, const double* logits, bool gated,
                             FusionResult& out) const {
   // w = softmax(l), shifted by max(l).
+  const int count = builder_.layout().candidates();
+  out.count = count;
+  out.weights.fill(0.0);
   double m = logits[0];
-  for (int k = 1; k < kNumFusionCandidates; ++k) m = std::max(m, logits[k]);
+  for (int k = 1; k < count; ++k) m = std::max(m, logits[k]);
   double total = 0.0;
-  for (int k = 0; k < kNumFusionCandidates; ++k) {
+  for (int k = 0; k < count; ++k) {
     out.weights[k] = std::exp(logits[k] - m);
     total += out.weights[k];
   }
-  for (double& w : out.weights) w /= total;
+  for (int k = 0; k < count; ++k) out.weights[k] /= total;
   if (gated) {
     // Standstill gate: exactly C_0 (a softmax never gives an exact zero).
     out.weights.fill(0.0);
@@ -52,7 +56,7 @@ void FusionPipeline::finish(const FusionInputs& inputs, const double* logits, bo
   }
   const int horizon = builder_.layout().horizon;
   out.fused.setZero(horizon, 2);
-  for (int k = 0; k < kNumFusionCandidates; ++k) out.fused += out.weights[k] * inputs.world[k];
+  for (int k = 0; k < count; ++k) out.fused += out.weights[k] * inputs.world[k];
 }
 
 void FusionPipeline::fuse(HistoryView history, const Trajectory& baseline, FusionResult& out,

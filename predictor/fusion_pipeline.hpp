@@ -18,8 +18,12 @@
 namespace trajfuse {
 
 struct FusionResult {
-  std::array<double, kNumFusionCandidates> weights{};  // w_0 (baseline), w_1..w_M (EKF modes)
-  Trajectory fused;                                    // world frame, T points
+  // w_0 (baseline), w_1..w_M (EKF modes), then w_{M+1} (follow) when the
+  // model has it; the first `count` entries are the weights, the rest 0.
+  std::array<double, kMaxFusionCandidates> weights{};
+  int count = kNumFusionCandidates;
+  Trajectory fused;  // world frame, T points
+  std::span<const double> used_weights() const { return {weights.data(), static_cast<std::size_t>(count)}; }
 };
 
 // Not thread-safe (it owns its scratch buffers): use one pipeline per thread.

@@ -170,13 +170,14 @@ FusionModel train_fusion(const PredictorConfig& predictor, const FusionConfig& c
 
   std::vector<int> sizes = {train.layout.length()};
   sizes.insert(sizes.end(), config.hidden.begin(), config.hidden.end());
-  sizes.push_back(kNumFusionCandidates);
+  sizes.push_back(train.layout.candidates());
   DenseNetwork<TrainScalar> net(sizes);
   net.initialize(static_cast<std::uint64_t>(config.seed));
   // A second stream for the epoch permutations, so changing the architecture
   // does not change the order in which samples are seen.
   SeededRandom shuffle_rng(static_cast<std::uint64_t>(config.seed) + 1);
   Adam<TrainScalar> adam(net, config.adam);
+  const FusionObjectiveConfig objective = config.training_objective();
 
   TrainData data = to_train_data(train, model.stats);
   const bool train_on_gated = config.extended.standstill_gate.train_on_gated;
@@ -217,11 +218,11 @@ FusionModel train_fusion(const PredictorConfig& predictor, const FusionConfig& c
       for (Eigen::Index s = 1; s < count; ++s) {
         workers.emplace_back([&, s] {
           const auto [b, e] = shard_range(s);
-          run_shard(net, data, order, b, e, scale, config.objective, shards[s]);
+          run_shard(net, data, order, b, e, scale, objective, shards[s]);
         });
       }
       const auto [b0, e0] = shard_range(0);
-      run_shard(net, data, order, b0, e0, scale, config.objective, shards[0]);
+      run_shard(net, data, order, b0, e0, scale, objective, shards[0]);
       for (auto& w : workers) w.join();
       // Fixed summation order: shard 0, then 1, ... (determinism).
       ObjectiveTerms batch_terms = shards[0].terms;
@@ -236,7 +237,7 @@ FusionModel train_fusion(const PredictorConfig& predictor, const FusionConfig& c
       record.terms.baseline_retention += weight * batch_terms.baseline_retention;
       record.terms.guard += weight * batch_terms.guard;
     }
-    record.loss = record.terms.total(config.objective);
+    record.loss = record.terms.total(objective);
     const AdeFde eval = evaluate_fusion(net, held.features, held.candidates, held.targets, &heldout.gated);
     record.heldout_ade = eval.ade;
     record.heldout_fde = eval.fde;

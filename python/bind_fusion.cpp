@@ -34,7 +34,8 @@ class PyFusionModel {
                    std::to_string(b.count));
     }
     const auto n = static_cast<py::ssize_t>(h.count);
-    OutArray weights = new_array({n, kNumFusionCandidates});
+    const int count = pipeline_->feature_builder().layout().candidates();
+    OutArray weights = new_array({n, count});
     OutArray fused = new_array({n, config.horizon, 2});
     {
       py::gil_scoped_release release;
@@ -55,7 +56,7 @@ class PyFusionModel {
       }
       const std::size_t traj_size = static_cast<std::size_t>(config.horizon) * 2;
       for (std::size_t i = 0; i < h.count; ++i) {
-        std::copy_n(results[i].weights.data(), kNumFusionCandidates, weights.data + kNumFusionCandidates * i);
+        std::copy_n(results[i].weights.data(), count, weights.data + static_cast<std::size_t>(count) * i);
         std::copy_n(results[i].fused.data(), traj_size, fused.data + traj_size * i);
       }
     }

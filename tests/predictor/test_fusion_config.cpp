@@ -10,13 +10,17 @@ namespace trajfuse {
 namespace {
 
 // The shipped file is the extended variant with every value at its built-in
-// default; the built-in `variant` stays paper (a config without the key, such
-// as the numpy reference test's, is method.md), and `variant: paper` in the
-// file is exactly the built-in paper config.
+// default, except the two that older format-2 files must keep reading as off
+// (the follow candidate, the extended guard weight: absent in them); the
+// built-in `variant` stays paper (a config without the key, such as the numpy
+// reference test's, is method.md), and `variant: paper` in the file is
+// exactly the built-in paper config.
 TEST(FusionConfig, ShippedFileIsTheExtendedVariantWithTheDefaultsInCode) {
   const FusionConfig file = load_fusion_config(test::source_dir() + "/configs/fusion.yaml");
   FusionConfig expected;
   expected.variant = FusionVariant::kExtended;
+  expected.extended.follow.enabled = true;
+  expected.extended.l_guard = 0.25;
   EXPECT_EQ(dump_json(fusion_config_to_json(file)), dump_json(fusion_config_to_json(expected)));
   const std::string text = read_text_file(test::source_dir() + "/configs/fusion.yaml");
   const std::size_t at = text.find("variant: extended\n");
@@ -25,6 +29,36 @@ TEST(FusionConfig, ShippedFileIsTheExtendedVariantWithTheDefaultsInCode) {
   paper.replace(at, 17, "variant: paper");
   EXPECT_EQ(dump_json(fusion_config_to_json(fusion_config_from_yaml(paper, "paper.yaml"))),
             dump_json(fusion_config_to_json(FusionConfig{})));
+}
+
+// extended.objective.l_guard replaces objective.l_guard in the extended
+// variant's training only; the paper keeps objective.l_guard.
+TEST(FusionConfig, ExtendedGuardWeightOverridesOnlyTheExtendedObjective) {
+  const std::string text = "variant: extended\nextended:\n  objective:\n    l_guard: 0.25\nobjective:\n  l_guard: 0.5\n";
+  const FusionConfig ext = fusion_config_from_yaml(text, "f.yaml");
+  EXPECT_EQ(ext.training_objective().l_guard, 0.25);
+  EXPECT_EQ(ext.objective.l_guard, 0.5);
+  std::string paper_text = text;
+  paper_text.replace(paper_text.find("extended\n"), 9, "paper\n");
+  const FusionConfig paper = fusion_config_from_yaml(paper_text, "f.yaml");
+  EXPECT_EQ(paper.training_objective().l_guard, 0.5);
+  // Round trip, and absent when unset (format-2 checkpoints unchanged).
+  const std::string json = dump_json(fusion_config_to_json(ext));
+  EXPECT_NE(json.find("\"objective\":{\"l_guard\":0.25}"), std::string::npos);
+  EXPECT_EQ(dump_json(fusion_config_to_json(fusion_config_from_yaml(json, "x"))), json);
+  FusionConfig plain;
+  plain.variant = FusionVariant::kExtended;
+  EXPECT_EQ(dump_json(fusion_config_to_json(plain)).find("\"objective\":{\"l_guard\""), std::string::npos);
+  EXPECT_EQ(plain.training_objective().l_guard, 1.0);
+  try {
+    fusion_config_from_yaml("variant: extended\nextended:\n  objective:\n    l_guard: -1\n", "g.yaml");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("g.yaml:4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("extended.objective.l_guard"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(fusion_config_from_yaml("variant: extended\nextended:\n  objective:\n    l_ce: 1\n", "g.yaml"),
+               InputError);
 }
 
 TEST(FusionConfig, DefaultsAreThoseOfMethodSections7And8) {

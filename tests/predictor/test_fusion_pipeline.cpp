@@ -64,10 +64,12 @@ TEST(FusionPipeline, WeightsArePositiveAndSumToOne) {
   for (std::size_t i = 0; i < pipeline_fixture().set.samples.size(); ++i) {
     const FusionResult r = pipeline.fuse(pipeline_fixture().set.samples[i].history, pipeline_fixture().set.baselines[i].most_probable());
     double sum = 0;
-    for (double w : r.weights) {
+    ASSERT_EQ(r.count, kNumFusionCandidates);  // the paper: C_0..C_5
+    for (double w : r.used_weights()) {
       EXPECT_GT(w, 0.0);
       sum += w;
     }
+    EXPECT_EQ(r.weights[kNumFusionCandidates], 0.0);  // the unused slot
     EXPECT_NEAR(sum, 1.0, 1e-12);
   }
 }

@@ -240,12 +240,12 @@ TEST(ExtendedCheckpoint, FormatAndVariantMustAgree) {
   two.replace(two.find("fusion-checkpoint/1"), 19, "fusion-checkpoint/2");
   EXPECT_THROW(checkpoint_from_text(reseal(two), "m.json"), InputError);
   std::string three = cut;
-  three.replace(three.find("fusion-checkpoint/1"), 19, "fusion-checkpoint/3");
+  three.replace(three.find("fusion-checkpoint/1"), 19, "fusion-checkpoint/9");
   try {
     checkpoint_from_text(reseal(three), "m.json");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("'trajfuse.fusion-checkpoint/3', this build reads"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("'trajfuse.fusion-checkpoint/9', this build reads"), std::string::npos);
   }
 }
 

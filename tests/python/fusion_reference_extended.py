@@ -21,7 +21,7 @@ def load_checkpoint(path):
     at = raw.rfind(CHECKSUM_KEY.encode())
     if doc["checksum"] != "fnv1a64:" + ref.fnv1a64_hex(raw[:at]):
         raise ValueError("checksum mismatch")
-    if doc["format"] != "trajfuse.fusion-checkpoint/2":
+    if doc["format"] not in ("trajfuse.fusion-checkpoint/2", "trajfuse.fusion-checkpoint/3"):
         raise ValueError("not an extended checkpoint: " + doc["format"])
     return doc
 
@@ -43,6 +43,56 @@ def paper_phi(doc, history, c0):
     phi = np.concatenate([local[0]] + [local[k] - local[0] for k in range(1, 6)] +
                          [c_bar - local[0], pi, onehot, summary])
     return phi, world, x_hat
+
+
+def find_leader(cfg, sample, x_hat):
+    """(local x, neighbour) of the nearest car ahead in the lane corridor, or None."""
+    q = np.array(sample["history"][-1], dtype=float)
+    th = x_hat[2]
+    best = None
+    for nb in sample.get("neighbors") or []:
+        h = nb["history"]
+        if not h:
+            continue
+        d = np.array(h[-1], dtype=float) - q
+        x = math.cos(th) * d[0] + math.sin(th) * d[1]
+        y = -math.sin(th) * d[0] + math.cos(th) * d[1]
+        if not (0.0 < x <= cfg["range"] and abs(y) <= cfg["lane_half_width"]):
+            continue
+        if abs(ref.wrap(nb.get("heading", 0.0) - th)) > cfg["max_heading_difference"]:
+            continue
+        if best is None or x < best[0]:
+            best = (x, nb)
+    return best
+
+
+def follow_trajectory(cfg, leader_cfg, sample, x_hat, cv, dt, horizon):
+    """The follow candidate (docs/fusion.md "The follow candidate"): IDM behind the leader, else CV."""
+    best = find_leader(leader_cfg, sample, x_hat)
+    if best is None:
+        return np.array(cv, dtype=float)
+    x, nb = best
+    own_len = (sample.get("size") or [0.0, 0.0])[0]
+    nb_len = (nb.get("size") or [0.0, 0.0])[0]
+    lead = x - 0.5 * (own_len + nb_len)
+    v_lead = max(nb.get("speed", 0.0) * math.cos(ref.wrap(nb.get("heading", 0.0) - x_hat[2])), 0.0)
+    v = x_hat[3]
+    v0 = max(v, v_lead, cfg["min_desired_speed"])
+    a, b = cfg["accel"], cfg["decel"]
+    h = dt / cfg["substeps"]
+    s = 0.0
+    points = []
+    for _ in range(horizon):
+        for _ in range(cfg["substeps"]):
+            gap = max(lead - s, 0.1)
+            wanted = cfg["min_gap"] + max(0.0, v * cfg["time_headway"] + v * (v - v_lead) / (2.0 * math.sqrt(a * b)))
+            acc = max(a * (1.0 - (v / v0) ** 4 - (wanted / gap) ** 2), -cfg["max_decel"])
+            v_next = max(v + acc * h, 0.0)
+            s += 0.5 * (v + v_next) * h
+            v = v_next
+            lead += v_lead * h
+        points.append([x_hat[0] + s * math.cos(x_hat[2]), x_hat[1] + s * math.sin(x_hat[2])])
+    return np.array(points)
 
 
 def leader_block(cfg, sample, x_hat, dt):
@@ -145,6 +195,18 @@ def fuse(doc, sample, c0):
         phi = np.concatenate([phi, leader_block(ext["leader"], sample, x_hat, dt)])
     if ext["map"]["enabled"]:
         phi = np.concatenate([phi, map_block(ext["map"], sample, x_hat)])
+    follow = ext.get("follow", {}).get("enabled", False)
+    if follow:
+        horizon = len(c0)
+        world = world + [follow_trajectory(ext["follow"], ext["leader"], sample, x_hat, world[1], dt, horizon)]
+        if doc["features"]["frame"] == "heading":
+            c, s = math.cos(x_hat[2]), math.sin(x_hat[2])
+        else:
+            c, s = 1.0, 0.0
+        rot = np.array([[c, s], [-s, c]])
+        origin = np.array(sample["history"][-1], dtype=float)
+        local = [((p - origin) @ rot.T).reshape(-1) for p in (world[0], world[-1])]
+        phi = np.concatenate([phi, local[1] - local[0]])
     assert phi.size == doc["features"]["length"]
     a = (phi - np.array(doc["features"]["mean"])) / np.array(doc["features"]["std"])
     layers = doc["network"]["layers"]
@@ -155,6 +217,6 @@ def fuse(doc, sample, c0):
     e = np.exp(a - a.max())
     w = e / e.sum()
     if ext["standstill_gate"]["enabled"] and standing(sample["history"], ext["standstill_gate"], dt):
-        w = np.zeros(6)
+        w = np.zeros(len(world))
         w[0] = 1.0
-    return w, sum(w[k] * world[k] for k in range(6))
+    return w, sum(w[k] * world[k] for k in range(len(world)))

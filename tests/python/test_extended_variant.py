@@ -200,7 +200,7 @@ def test_train_on_gated_changes_training_not_the_forward_pass(trained):
 
 def test_unknown_format_is_refused_with_exit_2(trained):
     d, paths, model, _ = trained
-    text = open(str(model)).read().replace("trajfuse.fusion-checkpoint/2", "trajfuse.fusion-checkpoint/3", 1)
+    text = open(str(model)).read().replace("trajfuse.fusion-checkpoint/2", "trajfuse.fusion-checkpoint/9", 1)
     at = text.rfind(ref.CHECKSUM_KEY)
     body = text[:at]
     sealed = body + ',"checksum":"fnv1a64:' + ref.fnv1a64_hex(body.encode()) + '"}\n'
@@ -209,7 +209,7 @@ def test_unknown_format_is_refused_with_exit_2(trained):
     r = run("fuse", "--model", str(future), "--samples", paths["heldout"], "--baseline", paths["baseline"],
             "--out", str(d / "x.jsonl"), "--quiet")
     assert r.returncode == 2
-    assert "trajfuse.fusion-checkpoint/3" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert "trajfuse.fusion-checkpoint/9" in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
 def test_unknown_variant_is_a_config_error_naming_the_key(trained):
