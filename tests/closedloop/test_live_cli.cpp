@@ -347,11 +347,6 @@ std::map<std::string, std::string> folder_bytes(const std::string& dir) {
   return files;
 }
 
-void expect_no_staging(const std::string& parent) {
-  for (const auto& e : std::filesystem::directory_iterator(parent)) {
-    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left behind: " << e.path();
-  }
-}
 
 // An hour of highway traffic (about 100 ticks a second here): the signal
 // always lands mid-run, after the first ticks.
@@ -363,14 +358,14 @@ TEST(LiveCli, KilledMidRunIsExit3OneLineAndLeavesNoStagingNorOutput) {
   const std::string out = dir.file("out");
   const KilledRun k = kill_mid_run(kLongLive, out, SIGTERM, 1.5);
   EXPECT_EQ(k.exit_code, 3) << k.err;
-  EXPECT_EQ(live_error_lines(k.err), 1) << k.err;
+  EXPECT_EQ(newline_count(k.err), 1) << k.err;
   EXPECT_EQ(k.err.rfind("trajfuse live: runtime failure: interrupted by SIGTERM at t=", 0), 0u) << k.err;
   EXPECT_GE(k.t, 1.0) << "signalled before the first ticks: " << k.err;  // ticks every 0.5 s from t=0.5
   EXPECT_LT(k.t, 3600.0) << k.err;
   EXPECT_NE(k.err.find("; nothing written to " + out + " (an earlier complete run there is kept); rerun: "), std::string::npos) << k.err;
   EXPECT_NE(k.err.find("; rerun: " + cli_path() + " live --scenario "), std::string::npos) << k.err;
   EXPECT_FALSE(std::filesystem::exists(out));
-  expect_no_staging(dir.path().string());
+  EXPECT_EQ(staging_left(dir.path().string()), std::vector<std::string>{});
 }
 
 TEST(LiveCli, InterruptedMidRunKeepsTheEarlierCompleteRunByteForByte) {
@@ -384,11 +379,11 @@ TEST(LiveCli, InterruptedMidRunKeepsTheEarlierCompleteRunByteForByte) {
     args.insert(args.end(), {"--pipeline", pipelined ? "on" : "off"});
     const KilledRun k = kill_mid_run(args, out, SIGINT, 1.5);
     EXPECT_EQ(k.exit_code, 3) << k.err;
-    EXPECT_EQ(live_error_lines(k.err), 1) << k.err;
+    EXPECT_EQ(newline_count(k.err), 1) << k.err;
     EXPECT_EQ(k.err.rfind("trajfuse live: runtime failure: interrupted by SIGINT at t=", 0), 0u) << k.err;
     EXPECT_GE(k.t, 1.0) << k.err;
     EXPECT_TRUE(folder_bytes(out) == before) << "the earlier run changed (pipeline " << pipelined << ")";
-    expect_no_staging(dir.path().string());
+    EXPECT_EQ(staging_left(dir.path().string()), std::vector<std::string>{});
   }
 }
 
@@ -399,19 +394,19 @@ TEST(LiveCli, SimulateKilledMidRunLeavesNoStagingAndKeepsTheEarlierRun) {
                                          "--warmup", "0", "--duration", "3600"};
   KilledRun k = kill_mid_run(args, out, SIGTERM, 1.5);
   EXPECT_EQ(k.exit_code, 3) << k.err;
-  EXPECT_EQ(live_error_lines(k.err), 1) << k.err;
+  EXPECT_EQ(newline_count(k.err), 1) << k.err;
   EXPECT_EQ(k.err.rfind("trajfuse simulate: runtime failure: interrupted by SIGTERM at t=", 0), 0u) << k.err;
   EXPECT_NE(k.err.find("; rerun: " + cli_path() + " simulate --scenario "), std::string::npos) << k.err;
   EXPECT_FALSE(std::filesystem::exists(out));
-  expect_no_staging(dir.path().string());
+  EXPECT_EQ(staging_left(dir.path().string()), std::vector<std::string>{});
 
   ASSERT_EQ(simulate(highway() + kRun + "--out " + out).exit_code, 0);
   const auto before = folder_bytes(out);
   k = kill_mid_run(args, out, SIGTERM, 1.5);
   EXPECT_EQ(k.exit_code, 3) << k.err;
-  EXPECT_EQ(live_error_lines(k.err), 1) << k.err;
+  EXPECT_EQ(newline_count(k.err), 1) << k.err;
   EXPECT_TRUE(folder_bytes(out) == before) << "the earlier run changed";
-  expect_no_staging(dir.path().string());
+  EXPECT_EQ(staging_left(dir.path().string()), std::vector<std::string>{});
 }
 
 }  // namespace
