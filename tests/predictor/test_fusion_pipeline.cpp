@@ -81,7 +81,7 @@ TEST(FusionPipeline, FusedPointLiesInTheCandidatesConvexHullAtEveryStep) {
     const FusionInputs& in = pipeline.last_inputs();
     for (int t = 0; t < 6; ++t) {
       std::vector<Point2> points;
-      for (const auto& c : in.world) points.push_back(c.row(t).transpose());
+      for (int k = 0; k < r.count; ++k) points.push_back(in.world[k].row(t).transpose());
       EXPECT_TRUE(inside_hull(convex_hull(points), r.fused.row(t).transpose(), 1e-9))
           << "sample " << i << " step " << t;
     }
