@@ -212,6 +212,7 @@ struct ClosedLoopSimulation::Impl {
   void oracle_predictions(const TickWorld& world);
   void online_predictions(const TickWorld& world);
   std::map<std::string, std::vector<Point2>> look_ahead(const std::vector<std::string>& ids);
+  void restore_state();  // loads state_file back and re-issues what it does not carry
   void command_ego(std::int64_t t, const EgoLive& ego);
   void finish();
 
@@ -250,6 +251,7 @@ struct ClosedLoopSimulation::Impl {
   double cap = std::numeric_limits<double>::infinity();
   std::vector<OnlinePrediction> predicted;
   std::vector<OracleForecast> forecasts;  // what the oracle said, scored after the run
+  double ego_command = -1.0;  // m/s the ego was last commanded (< 0: not yet)
   double chain_seconds = 0.0, lookahead_seconds = 0.0;
   std::vector<double> tick_costs_us;
   Clock::time_point t_loop;
@@ -299,6 +301,7 @@ void ClosedLoopSimulation::Impl::start_sumo() {
   compile_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   std::vector<std::string> opts = sumo_options(scenario, sim, inputs, options.seed, folder->path("sumo.log"));
   opts.insert(opts.end(), {"--collision.mingap-factor", format_double(config.collision_mingap_factor)});
+  opts.insert(opts.end(), {"--save-state.precision", std::to_string(SumoSession::kStatePrecision)});
   if (ssm) {
     // PET only where SUMO 1.15's SSM device survives it (closed_loop_config.hpp).
     const auto& no_pet = config.ssm_without_pet;
@@ -309,6 +312,10 @@ void ClosedLoopSimulation::Impl::start_sumo() {
   }
   kept_inputs = folder->keep_inputs(inputs, options.seed, sim.step_length);
   session = std::make_unique<SumoSession>(scenario.name, options.seed, opts, folder->path("sumo.log"));
+  if (oracle && options.oracle_truth.empty()) {
+    session->refuse_reloads_with_signals("the saveState look-ahead oracle (--oracle-iterations 0)",
+                                         "use --oracle-iterations N, N > 0");
+  }
   sumo_version = SumoSession::version().second;
   step_ms = to_ms(session->step_length());
   tick_ms = to_ms(config.tick);
@@ -497,8 +504,13 @@ std::map<std::string, std::vector<Point2>> ClosedLoopSimulation::Impl::look_ahea
       st_copy.on_removed(Simulation::getArrivedIDList());
       ev_copy.on_removed(Simulation::getArrivedIDList());
     });
-    if (now >= record_start_ms) st_copy.on_step(*session, now, 0);
-    ev_copy.on_step(*session, now, book.ego_depart_ms(), true);
+    // Nothing is commanded after the last step: a moveToXY pending at the
+    // load (a ramp merger's drift) crashes SUMO 1.15's next step (libsumo
+    // keeps the vehicle loadState deleted: SIGSEGV in postProcessRemoteControl).
+    if (now < t_begin + horizon_ms) {
+      if (now >= record_start_ms) st_copy.on_step(*session, now, 0);
+      ev_copy.on_step(*session, now, book.ego_depart_ms(), true);
+    }
     if ((now - t_begin) % tick_ms != 0) continue;
     const auto present = session->call("", "listing vehicles", [] { return Vehicle::getIDList(); });
     const std::set<std::string> here(present.begin(), present.end());
@@ -513,11 +525,19 @@ std::map<std::string, std::vector<Point2>> ClosedLoopSimulation::Impl::look_ahea
       if (last.count(id)) future[id].push_back(last[id]);  // a vanished vehicle stays where it was last seen
     }
   }
+  restore_state();
+  lookahead_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  return future;
+}
+
+void ClosedLoopSimulation::Impl::restore_state() {
   session->load_state(state_file);
   take_ego_control(*session, ego_id, "restoring the ego after the look-ahead");
   events->reapply(*session);
-  lookahead_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-  return future;
+  // Its command holds until its next control step (after a look-ahead, command_ego issues that at once).
+  if (ego_present && ego_command >= 0.0) {
+    session->call(ego_id, "commanding the ego", [&] { Vehicle::setSpeed(ego_id, ego_command); });
+  }
 }
 
 void ClosedLoopSimulation::Impl::command_ego(std::int64_t t, const EgoLive& ego) {
@@ -528,6 +548,7 @@ void ClosedLoopSimulation::Impl::command_ego(std::int64_t t, const EgoLive& ego)
   }
   const ControlCommand c = control_command(*controller, ego.situation, cap, replayed);
   session->call(ego_id, "commanding the ego", [&] { Vehicle::setSpeed(ego_id, c.commanded_speed); });
+  ego_command = c.commanded_speed;
   book.on_control_step({t, ego_id, ego.situation.position, ego.situation.heading, ego.situation.speed, ego.accel,
                         c.commanded_speed, c.nominal_accel, c.chosen_accel, decision.warning, c.signal_stop},
                        ego.odometer);
@@ -576,6 +597,11 @@ bool ClosedLoopSimulation::is_running() const { return impl_->session->time_ms()
 void ClosedLoopSimulation::propagate() { impl_->propagate(); }
 void ClosedLoopSimulation::finish() { impl_->finish(); }
 std::int64_t ClosedLoopSimulation::time_ms() const { return impl_->session->time_ms(); }
+void ClosedLoopSimulation::reload_state() {
+  impl_->session->save_state(impl_->state_file);
+  impl_->session->step();  // as in a look-ahead: it consumes what is pending (a moveToXY: see look_ahead)
+  impl_->restore_state();
+}
 
 void run_closed_loop(const Scenario& scenario, const SimConfig& sim, const ClosedLoopConfig& config,
                      const ClosedLoopRunOptions& options) {

@@ -86,6 +86,11 @@ class ClosedLoopSimulation {
   void propagate();
   void finish();
   std::int64_t time_ms() const;  // simulation time now
+  // Saves the simulation state, takes one step (unrecorded, unscripted) and
+  // loads the state back, as the look-ahead oracle does around every
+  // look-ahead, then re-issues what the state does not carry (the ego's and
+  // the scripted events' modes): what a restore keeps, testable on any run.
+  void reload_state();
 
  private:
   struct Impl;

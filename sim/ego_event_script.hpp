@@ -96,7 +96,9 @@ struct Script {
   // When its current phase ends with its release (checked before the
   // step's drive); kNoHold: not by time.
   std::int64_t (*hold_until)(const State&);
-  // Its modes in its current phase that libsumo loadState does not carry.
+  // Its modes in its current phase that libsumo loadState does not carry:
+  // all of them (speed and lane-change modes, a lifted acceleration limit;
+  // tests/closedloop/test_event_reload.cpp reads them back).
   Modes (*restore)(const State&);
 };
 

@@ -27,8 +27,19 @@ constexpr int kLaneChangeModeDefault = 0b011001010101;
 // SUMO caps a TraCI speed change at the vehicle's own acceleration (2.6
 // m/s^2 for the families' car) whatever the speed mode says (measured: a
 // runner asked for 6 m/s^2 gained 2.6): raise this vehicle's own limit.
+// After a loadState (SUMO 1.15) the vehicle is back on its base type while
+// the singular copy setAccel made ("<type>@<id>") is restored as a type of
+// its own, so setAccel, which would make that copy again, fails ("could not
+// add singular type"): the vehicle is put back on the copy instead.
 void lift_accel_limit(const std::string& id, double accel) {
-  if (accel > Vehicle::getAccel(id)) Vehicle::setAccel(id, accel);
+  if (accel <= Vehicle::getAccel(id)) return;
+  const std::string copy = Vehicle::getTypeID(id) + "@" + id;
+  const auto types = libsumo::VehicleType::getIDList();
+  if (std::find(types.begin(), types.end(), copy) != types.end()) {
+    Vehicle::setType(id, copy);
+    if (accel <= Vehicle::getAccel(id)) return;
+  }
+  Vehicle::setAccel(id, accel);
 }
 
 void apply_modes(const ego_script::State& e, const Modes& m) {

@@ -245,10 +245,14 @@ std::int64_t pull_out_hold(const State& e) {
 
 Modes pull_out_restore(const State& e) {
   switch (e.phase) {
+    // Its lifted acceleration limit too: loadState does not carry it (measured).
     case Phase::approaching:
-      return {.lane_change = kLaneChangeModeNone, .speed = kSpeedModeNoAccelLimit};
+      return {.lane_change = kLaneChangeModeNone, .speed = kSpeedModeNoAccelLimit, .accel = e.event.pull_accel};
     case Phase::cutting:  // the lane-change request again, as for cut_in
-      return {.lane_change = kLaneChangeModeCutIn, .change_lane = true, .speed = kSpeedModeNoAccelLimit};
+      return {.lane_change = kLaneChangeModeCutIn,
+              .change_lane = true,
+              .speed = kSpeedModeNoAccelLimit,
+              .accel = e.event.pull_accel};
     default:
       return {};
   }

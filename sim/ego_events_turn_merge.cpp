@@ -388,10 +388,9 @@ void ramp_merge_drive(const Step& s, State& e) {
 Modes ramp_merge_restore(const State& e) {
   switch (e.phase) {
     case Phase::approaching:
+    case Phase::cutting:  // its drift is placed every step (moveToXY), its speed still set under this mode
     case Phase::running:  // in the ego's lane after its drift, still accelerating
-      return {.lane_change = kLaneChangeModeNone, .speed = kMergerSpeedMode};
-    case Phase::cutting:  // its drift is placed anew every step (moveToXY)
-      return {.lane_change = kLaneChangeModeNone};
+      return {.lane_change = kLaneChangeModeNone, .speed = kMergerSpeedMode, .accel = e.event.merge_accel};
     default:
       return {};
   }
@@ -410,7 +409,9 @@ const Script& red_light_runner_script() {
       .departure = [](const EgoEvent& ev) { return Modes{.speed = runner_speed_mode(ev), .accel = ev.runner_accel}; },
       .drive = runner_drive,
       .hold_until = [](const State& e) { return e.phase_ms + kRunnerHoldMs; },
-      .restore = [](const State& e) { return Modes{.speed = runner_speed_mode(e.event)}; },
+      // Its lifted acceleration limit too: loadState does not carry it (measured on pull_out across).
+      .restore =
+          [](const State& e) { return Modes{.speed = runner_speed_mode(e.event), .accel = e.event.runner_accel}; },
   };
   return s;
 }
@@ -428,7 +429,9 @@ const Script& turn_across_script() {
       },
       .drive = turn_across_drive,
       .hold_until = [](const State& e) { return e.phase_ms + kTurnMergeHoldMs; },
-      .restore = [](const State&) { return Modes{.speed = kSpeedModeIgnoreRightOfWay}; },
+      // Every mode of its departure: loadState carries neither.
+      .restore =
+          [](const State&) { return Modes{.lane_change = kLaneChangeModeNone, .speed = kSpeedModeIgnoreRightOfWay}; },
   };
   return s;
 }
@@ -451,7 +454,10 @@ const Script& pull_across_script() {
           },
       .drive = pull_across_drive,
       .hold_until = [](const State& e) { return e.target_ms + kTurnMergeHoldMs; },  // from when it starts to move
-      .restore = [](const State&) { return Modes{.speed = kPullAcrossSpeedMode}; },
+      .restore =
+          [](const State& e) {
+            return Modes{.lane_change = kLaneChangeModeNone, .speed = kPullAcrossSpeedMode, .accel = e.event.pull_accel};
+          },
   };
   return s;
 }

@@ -94,6 +94,13 @@ void SumoSession::save_state(const std::string& path) const {
   call("", "saving the simulation state", [&] { libsumo::Simulation::saveState(path); });
 }
 
+void SumoSession::refuse_reloads_with_signals(const std::string& what, const std::string& instead) const {
+  const int n = call("", "counting traffic lights", [] { return libsumo::TrafficLight::getIDCount(); });
+  if (n == 0) return;
+  throw InputError("scenario '" + scenario_ + "': " + what + " cannot run with traffic lights (" + std::to_string(n) +
+                   " here: SUMO 1.15's loadState postpones their switches, docs/closed_loop.md); " + instead);
+}
+
 void SumoSession::load_state(const std::string& path) {
   call("", "loading the simulation state", [&] { libsumo::Simulation::loadState(path); });
   time_ms_ = current_ms();

@@ -36,6 +36,19 @@ class SumoSession {
   // loading puts time_ms() back to the saved time.
   void save_state(const std::string& path) const;
   void load_state(const std::string& path);
+  // Decimals a saved state is to be written with (sumo's
+  // --save-state.precision): SUMO's default of 2 rounds every position and
+  // speed at each load, and writes a flow's small insertion probability
+  // (the grid's 0.000126) as 0.00, which SUMO 1.15 then refuses to load
+  // ("Invalid repetition probability in the definition of flowState").
+  static constexpr int kStatePrecision = 17;
+  // Traffic lights break a loadState: SUMO 1.15's postpones
+  // a switch the simulation had stepped past since the save (measured on
+  // the grid: a switch due at 25.0 s read 47.5 s after saving at 23.0 s,
+  // stepping 3 s and loading), so a look-ahead every tick keeps every light
+  // from ever switching. Throws InputError "scenario 'S': <what> cannot run
+  // with traffic lights (N here: ...); <instead>" when there are any.
+  void refuse_reloads_with_signals(const std::string& what, const std::string& instead) const;
   // Closes libsumo; idempotent. The destructor calls it too.
   void close();
   bool is_open() const { return open_; }
