@@ -45,6 +45,7 @@ struct ClosedLoopOptions {
   std::string replay;
   std::string oracle_truth;
   int oracle_iterations = 10;
+  bool oracle_iterations_given = false;  // passed on to a study's oracle runs only when given
   double run_timeout = sim::kDefaultChildTimeout;  // s per child run (study runs, oracle iterations)
   bool quiet = false;
 };
@@ -135,6 +136,7 @@ int run_closed_loop_command(const ClosedLoopOptions& opt) {
   req.cache_dir = opt.cache_dir;
   req.duration = opt.duration;
   req.sets = opt.sets;
+  if (opt.oracle_iterations_given) req.oracle_iterations = opt.oracle_iterations;
   req.executable = self_executable();
   req.run_timeout = opt.run_timeout;
   if (!opt.quiet) req.progress = [](const std::string& line) { std::cerr << "trajfuse closed-loop: " << line << '\n'; };
@@ -191,9 +193,14 @@ void add_closed_loop_command(CLI::App& app, CommandSet& commands) {
   sub->add_option("--replay", opt->replay, "a run folder: replay its recorded ego commands headless into --out");
   sub->add_option("--oracle-truth", opt->oracle_truth,
                   "oracle only: an earlier run folder of the same scenario and seed whose tracks are the truth");
-  sub->add_option("--oracle-iterations", opt->oracle_iterations,
-                  "oracle only: at most this many recorded-truth iterations to its fixed point (default 10; 0: "
-                  "the saveState look-ahead)");
+  sub->add_option_function<int>(
+      "--oracle-iterations",
+      [opt](int v) {
+        opt->oracle_iterations = v;
+        opt->oracle_iterations_given = true;
+      },
+      "oracle only: at most this many recorded-truth iterations to its fixed point (default 10; 0: "
+      "the saveState look-ahead)");
   sub->add_flag("--quiet", opt->quiet, "no progress lines");
   commands.add(sub, [opt] { return run_closed_loop_command(*opt); });
 }

@@ -62,6 +62,10 @@ Json study_inputs(const StudyRequest& r, const StudyPlan& p) {
   if (!r.sim_config_file.empty()) inputs["sim_config_hash"] = sha256_hex(dump_json(sim_config_to_json(p.sim)));
   // Only with overrides, so a study without them records what it did before.
   if (!r.sets.empty()) inputs["sets"] = r.sets;
+  // Only where the oracle runs with a given bound (its runs were made with it).
+  const bool has_oracle = std::any_of(p.variants.begin(), p.variants.end(),
+                                      [](const std::string& v) { return is_variant(v, OnlineVariant::oracle); });
+  if (has_oracle && r.oracle_iterations) inputs["oracle_iterations"] = *r.oracle_iterations;
   return inputs;
 }
 
@@ -86,6 +90,11 @@ void check_same_inputs(const std::string& dir, const Json& now) {
       throw InputError("--out " + dir + ": holds runs made with another " + std::string(key) +
                        " (see " + f.string() + "); use a new --out folder");
     }
+  }
+  if (before.contains("oracle_iterations") && now.contains("oracle_iterations") &&
+      before["oracle_iterations"].dump() != now["oracle_iterations"].dump()) {
+    throw InputError("--out " + dir + ": holds oracle runs made with another --oracle-iterations (see " + f.string() +
+                     "); use a new --out folder");
   }
   if (before.value("sets", nlohmann::json()) != nlohmann::json(now.value("sets", Json()))) {
     throw InputError("--out " + dir + ": holds runs made with other --set overrides (see " + f.string() +
@@ -213,6 +222,9 @@ StudyPlan plan_study(const StudyRequest& r) {
         if (!r.cache_dir.empty()) run.argv.insert(run.argv.end(), {"--cache-dir", absolute(r.cache_dir)});
         if (r.duration) run.argv.insert(run.argv.end(), {"--duration", format_double(*r.duration)});
         for (const auto& text : r.sets) run.argv.insert(run.argv.end(), {"--set", text});
+        if (r.oracle_iterations && is_variant(v, OnlineVariant::oracle)) {
+          run.argv.insert(run.argv.end(), {"--oracle-iterations", std::to_string(*r.oracle_iterations)});
+        }
         p.runs.push_back(std::move(run));
       }
     }

@@ -34,6 +34,7 @@ struct StudyRequest {
   std::string cache_dir;               // passed on to every run ("" = the runs' default)
   std::optional<double> duration;      // s recorded, overriding every scenario's (passed on)
   std::vector<std::string> sets;       // --set key.path=value on every scenario (passed on)
+  std::optional<int> oracle_iterations;  // --oracle-iterations, passed on to the oracle's runs when given
   std::string executable;              // the trajfuse started per run (apps/self_executable.hpp)
   double run_timeout = kDefaultChildTimeout;  // s per run (--run-timeout); then its process group is killed
   int bootstrap_resamples = 0;         // from EvalConfig when 0 (set by plan_study)
