@@ -75,6 +75,12 @@ TEST(LookAheadCli, AStudyPassesOracleIterationsToItsOracleRunsAndKeepsTheOthers)
   const auto study = read_json_file(out + "/closed_loop.json");
   EXPECT_NE(study.at("failed_runs").dump().find("stress_turn_across"), std::string::npos) << study.at("failed_runs");
   EXPECT_EQ(read_json_file(out + "/inputs.json").at("oracle_iterations").get<int>(), 0);
+  // Its oracle runs were made with 0: a rerun into the folder with another bound is refused.
+  const auto again = test::run_cli("closed-loop --scenario " + test::scenario_file("stress_lead_brake") +
+                                   " --seeds 1 --predictor cv,oracle --oracle-iterations 2 --duration 25 --quiet"
+                                   " --cache-dir " + test::test_cache_dir() + " --out " + out);
+  EXPECT_EQ(again.exit_code, 2) << again.err;
+  EXPECT_NE(again.err.find("another --oracle-iterations"), std::string::npos) << again.err;
 }
 
 }  // namespace
