@@ -12,6 +12,7 @@
 // a phase holds.
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,22 @@ struct State {
   // once it is on the acceleration lane), from drift_s m along that lane.
   double drift_s = 0.0;
   bool drift_scheduled = false;
+  // What it was commanded for the coming step (command_speed, command_place),
+  // which loadState drops as it drops the modes: the driver issues it again.
+  double commanded_speed = -1.0;  // < 0: none
+  struct Placement {
+    std::string edge;
+    int lane = 0;
+    double x = 0.0, y = 0.0, angle = 0.0;
+  };
+  std::optional<Placement> placed;  // a moveToXY for the coming step only
 };
+
+// Vehicle::setSpeed, remembered (State::commanded_speed).
+void command_speed(State& e, double v);
+// Vehicle::moveToXY with keepRoute 3 (matched on its route's edges and
+// placed exactly there, lateral offset included), remembered for the coming step.
+void command_place(State& e, const std::string& edge, int lane, double x, double y, double angle);
 
 // One step of the driver, as the hooks see it.
 struct Step {

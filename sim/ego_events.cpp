@@ -51,6 +51,16 @@ void apply_modes(const ego_script::State& e, const Modes& m) {
 
 }  // namespace
 
+void ego_script::command_speed(State& e, double v) {
+  Vehicle::setSpeed(e.id, v);
+  e.commanded_speed = v;
+}
+
+void ego_script::command_place(State& e, const std::string& edge, int lane, double x, double y, double angle) {
+  Vehicle::moveToXY(e.id, edge, lane, x, y, angle, 3);
+  e.placed = State::Placement{edge, lane, x, y, angle};
+}
+
 const ego_script::Script& ego_script::script_for(const EgoEvent& ev) {
   if (ev.kind == "cut_in") return cut_in_script();
   if (ev.kind == "pull_out") return ev.route.empty() ? pull_out_script() : pull_across_script();
@@ -100,7 +110,11 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
   for (const State& e : events_) {
     // Before departure there is nothing of the script on the vehicle yet.
     if (e.phase == Phase::waiting || e.phase == Phase::inserted || e.phase == Phase::done) continue;
-    session.call(e.id, "restoring a scripted ego event", [&] { apply_modes(e, e.script->restore(e)); });
+    session.call(e.id, "restoring a scripted ego event", [&] {
+      apply_modes(e, e.script->restore(e));
+      if (e.placed) Vehicle::moveToXY(e.id, e.placed->edge, e.placed->lane, e.placed->x, e.placed->y, e.placed->angle, 3);
+      if (e.commanded_speed >= 0.0) Vehicle::setSpeed(e.id, e.commanded_speed);
+    });
   }
 }
 
@@ -123,6 +137,7 @@ void EgoEventEngine::on_step(const SumoSession& session, std::int64_t t_ms, std:
 void EgoEventEngine::advance(const SumoSession& session, State& e, const ego_script::Step& step) {
   const ego_script::Script& k = *e.script;
   session.call(e.id, k.what, [&] {
+    e.placed.reset();  // the last one was for the step just taken
     if (e.phase == Phase::waiting) {
       insert(e, step);
       return;

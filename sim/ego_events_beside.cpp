@@ -134,12 +134,12 @@ void cut_in_drive(const Step& s, State& e) {
   switch (e.phase) {
     case Phase::approaching: {
       const double v_ego = Vehicle::getSpeed(s.ego);
-      Vehicle::setSpeed(e.id, v_ego + ev.speed_delta);
+      command_speed(e, v_ego + ev.speed_delta);
       const std::optional<double> gap = gap_ahead_of_ego(s.ego, e.id);
       if (gap && *gap >= ev.gap) {
         e.speed = std::max(0.0, v_ego + ev.cut_speed_delta);
         change_into_ego_lane(s.ego, e);
-        Vehicle::setSpeed(e.id, e.speed);
+        command_speed(e, e.speed);
         e.phase_ms = s.t_ms;
       }
       return;
@@ -152,10 +152,10 @@ void cut_in_drive(const Step& s, State& e) {
         e.phase = Phase::braking;
         e.phase_ms = s.t_ms;
         const double first = ev.pre_brake_decel > 0.0 ? ev.pre_brake_decel : ev.brake_decel;
-        Vehicle::setSpeed(e.id, std::max(0.0, e.speed - first * static_cast<double>(s.step_ms) / 1000.0));
+        command_speed(e, std::max(0.0, e.speed - first * static_cast<double>(s.step_ms) / 1000.0));
         return;
       }
-      Vehicle::setSpeed(e.id, e.speed);
+      command_speed(e, e.speed);
       return;
     }
     case Phase::braking: {
@@ -163,11 +163,11 @@ void cut_in_drive(const Step& s, State& e) {
       const double pre = two_stage ? ev.pre_brake_duration : 0.0;
       const double elapsed = s.ahead_s(e.phase_ms);
       if (!two_stage) {
-        Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.brake_decel * elapsed));
+        command_speed(e, std::max(0.0, e.speed - ev.brake_decel * elapsed));
       } else if (elapsed <= pre) {
-        Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.pre_brake_decel * elapsed));
+        command_speed(e, std::max(0.0, e.speed - ev.pre_brake_decel * elapsed));
       } else {
-        Vehicle::setSpeed(e.id, std::max(0.0, e.speed - ev.pre_brake_decel * pre - ev.brake_decel * (elapsed - pre)));
+        command_speed(e, std::max(0.0, e.speed - ev.pre_brake_decel * pre - ev.brake_decel * (elapsed - pre)));
       }
       return;
     }
@@ -230,7 +230,7 @@ Trigger pull_out_trigger(const Step& s, State& e, Insertion& in) {
 
 void pull_out_drive(const Step& s, State& e) {
   const EgoEvent& ev = e.event;
-  Vehicle::setSpeed(e.id, std::min(e.speed, ev.pull_accel * s.ahead_s(e.phase_ms)));  // accelerating all along
+  command_speed(e, std::min(e.speed, ev.pull_accel * s.ahead_s(e.phase_ms)));  // accelerating all along
   if (e.phase != Phase::approaching) return;
   const std::optional<double> gap = gap_ahead_of_ego(s.ego, e.id);
   if (gap && *gap <= ev.gap) {

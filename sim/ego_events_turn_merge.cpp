@@ -183,7 +183,7 @@ Trigger runner_trigger(const Step& s, State& e, Insertion& in) {
 }
 
 void runner_drive(const Step& s, State& e) {
-  Vehicle::setSpeed(e.id, std::min(e.speed, e.start_speed + e.event.runner_accel * s.ahead_s(e.phase_ms)));
+  command_speed(e, std::min(e.speed, e.start_speed + e.event.runner_accel * s.ahead_s(e.phase_ms)));
 }
 
 // turn_across: triggered as a red-light runner (the ego with green,
@@ -220,7 +220,7 @@ Trigger turn_across_trigger(const Step& s, State& e, Insertion& in) {
 }
 
 void turn_across_drive(const Step& s, State& e) {
-  Vehicle::setSpeed(e.id, std::max(e.speed, e.start_speed - kTurnApproachDecel * s.ahead_s(e.phase_ms)));
+  command_speed(e, std::max(e.speed, e.start_speed - kTurnApproachDecel * s.ahead_s(e.phase_ms)));
 }
 
 // pull_out with a route (pulling out across): triggered as a turner, a car
@@ -256,7 +256,7 @@ Trigger pull_across_trigger(const Step& s, State& e, Insertion& in) {
 
 void pull_across_drive(const Step& s, State& e) {
   const double moving = s.ahead_s(e.target_ms);
-  Vehicle::setSpeed(e.id, moving <= 0.0 ? 0.0 : std::min(e.speed, e.event.pull_accel * moving));
+  command_speed(e, moving <= 0.0 ? 0.0 : std::min(e.speed, e.event.pull_accel * moving));
 }
 
 // ramp_merge: once the ego is `trigger_distance` m from the end of its lane
@@ -330,7 +330,7 @@ void schedule_ramp_drift(const Step& st, State& e) {
 // what it has travelled since the drift began, drift_fraction of the way from
 // the acceleration lane's centre to the ego's lane's, heading along its
 // motion. Returns true once the drift is complete (it is in the ego's lane).
-bool move_ramp_drift(const State& e, std::int64_t t) {
+bool move_ramp_drift(State& e, std::int64_t t) {
   const EgoEvent& ev = e.event;
   const LaneFrame f0 = lane_frame(ev.route[1] + "_0");
   const LaneFrame f1 = lane_frame(ev.route[1] + "_" + std::to_string(e.target_lane));
@@ -349,8 +349,8 @@ bool move_ramp_drift(const State& e, std::int64_t t) {
   // keepRoute 3: matched on its route's edges, and (bit 1) placed exactly
   // there, lateral offset included (without it a non-sublane SUMO puts it
   // on the lane's centre). Its speed as SUMO reports it is the scripted one.
-  Vehicle::moveToXY(e.id, ev.route[1], lane, x, y, compass, 3);
-  Vehicle::setSpeed(e.id, v);
+  command_place(e, ev.route[1], lane, x, y, compass);
+  command_speed(e, v);
   return el >= ev.lane_change_duration;
 }
 
@@ -369,16 +369,16 @@ void ramp_merge_drive(const Step& s, State& e) {
         move_ramp_drift(e, next);
         return;
       }
-      Vehicle::setSpeed(e.id, merger_speed(e, next));
+      command_speed(e, merger_speed(e, next));
       return;
     case Phase::cutting:  // the scripted drift
       if (move_ramp_drift(e, next)) {
         e.phase = Phase::running;
-        Vehicle::setSpeed(e.id, merger_speed(e, next));
+        command_speed(e, merger_speed(e, next));
       }
       return;
     case Phase::running:  // in the ego's lane, still accelerating
-      Vehicle::setSpeed(e.id, merger_speed(e, next));
+      command_speed(e, merger_speed(e, next));
       return;
     default:
       return;

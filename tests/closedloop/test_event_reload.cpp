@@ -115,9 +115,8 @@ TEST(EventReload, AfterEveryReloadTheScriptedIntrudersHaveTheModesOfARunWithoutR
       if (is_scripted(s)) expected.insert({s.speed_mode, s.lane_change_mode, s.accel});
     }
     ASSERT_FALSE(expected.empty()) << name << ": the reference run has no scripted intruder";
-    // The reloaded run is not the same trajectory to the bit (a reload also
-    // drops the speed each intruder was commanded for the coming step), so
-    // its steps are compared with that set, not time by time.
+    // Its steps are compared with that set, not time by time (a release or
+    // a phase may come a step apart where the trajectories differ).
     int scripted = 0, after_reload = 0, differing = 0;
     double largest_gap = 0.0;
     for (const auto& [t, s] : reloaded) {
@@ -133,6 +132,11 @@ TEST(EventReload, AfterEveryReloadTheScriptedIntrudersHaveTheModesOfARunWithoutR
       }
     }
     EXPECT_GE(after_reload, 10) << name << ": too few reloads while scripted (" << after_reload << ")";
+    // With its modes and its commands for the coming step re-issued, the
+    // intruder drives as without reloads: exactly, but for the ramp merger
+    // (measured 0.125 m; 0.14-1.05 m for the four before the commanded
+    // speeds were re-issued).
+    EXPECT_LE(largest_gap, std::string(name) == "stress_ramp_merge" ? 0.5 : 0.0) << name;
     EXPECT_EQ(differing, 0) << name << ": of " << scripted << " scripted steps";
     std::cout << name << ": " << scripted << " scripted steps, " << after_reload
               << " right after a reload; largest position difference to the run without reloads " << largest_gap
