@@ -27,8 +27,19 @@ constexpr int kLaneChangeModeDefault = 0b011001010101;
 // SUMO caps a TraCI speed change at the vehicle's own acceleration (2.6
 // m/s^2 for the families' car) whatever the speed mode says (measured: a
 // runner asked for 6 m/s^2 gained 2.6): raise this vehicle's own limit.
+// After a loadState (SUMO 1.15) the vehicle is back on its base type while
+// the singular copy setAccel made ("<type>@<id>") is restored as a type of
+// its own, so setAccel, which would make that copy again, fails ("could not
+// add singular type"): the vehicle is put back on the copy instead.
 void lift_accel_limit(const std::string& id, double accel) {
-  if (accel > Vehicle::getAccel(id)) Vehicle::setAccel(id, accel);
+  if (accel <= Vehicle::getAccel(id)) return;
+  const std::string copy = Vehicle::getTypeID(id) + "@" + id;
+  const auto types = libsumo::VehicleType::getIDList();
+  if (std::find(types.begin(), types.end(), copy) != types.end()) {
+    Vehicle::setType(id, copy);
+    if (accel <= Vehicle::getAccel(id)) return;
+  }
+  Vehicle::setAccel(id, accel);
 }
 
 void apply_modes(const ego_script::State& e, const Modes& m) {
@@ -39,6 +50,16 @@ void apply_modes(const ego_script::State& e, const Modes& m) {
 }
 
 }  // namespace
+
+void ego_script::command_speed(State& e, double v) {
+  Vehicle::setSpeed(e.id, v);
+  e.commanded_speed = v;
+}
+
+void ego_script::command_place(State& e, const std::string& edge, int lane, double x, double y, double angle) {
+  Vehicle::moveToXY(e.id, edge, lane, x, y, angle, 3);
+  e.placed = State::Placement{edge, lane, x, y, angle};
+}
 
 const ego_script::Script& ego_script::script_for(const EgoEvent& ev) {
   if (ev.kind == "cut_in") return cut_in_script();
@@ -89,7 +110,11 @@ void EgoEventEngine::reapply(const SumoSession& session) const {
   for (const State& e : events_) {
     // Before departure there is nothing of the script on the vehicle yet.
     if (e.phase == Phase::waiting || e.phase == Phase::inserted || e.phase == Phase::done) continue;
-    session.call(e.id, "restoring a scripted ego event", [&] { apply_modes(e, e.script->restore(e)); });
+    session.call(e.id, "restoring a scripted ego event", [&] {
+      apply_modes(e, e.script->restore(e));
+      if (e.placed) Vehicle::moveToXY(e.id, e.placed->edge, e.placed->lane, e.placed->x, e.placed->y, e.placed->angle, 3);
+      if (e.commanded_speed >= 0.0) Vehicle::setSpeed(e.id, e.commanded_speed);
+    });
   }
 }
 
@@ -112,6 +137,7 @@ void EgoEventEngine::on_step(const SumoSession& session, std::int64_t t_ms, std:
 void EgoEventEngine::advance(const SumoSession& session, State& e, const ego_script::Step& step) {
   const ego_script::Script& k = *e.script;
   session.call(e.id, k.what, [&] {
+    e.placed.reset();  // the last one was for the step just taken
     if (e.phase == Phase::waiting) {
       insert(e, step);
       return;
