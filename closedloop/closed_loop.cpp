@@ -14,13 +14,13 @@
 #include "eval/warnings.hpp"
 #include "formats/time_ms.hpp"
 #include "formats/windows.hpp"
-#include "predictor/baseline_registry.hpp"
 #include "predictor/checkpoint.hpp"
 #include "predictor/errors.hpp"
 #include "predictor/json_io.hpp"
 #include "predictor/version.hpp"
 #include "closedloop/closed_loop_output.hpp"
 #include "closedloop/closed_loop_tick.hpp"
+#include "closedloop/online_chain_factory.hpp"
 #include "closedloop/ego_controller.hpp"
 #include "sim/lane_graph_sumo.hpp"
 #include "closedloop/oracle_truth.hpp"
@@ -118,38 +118,6 @@ EgoPath read_ego_path(const SumoSession& session, const std::string& id, const E
     if (clean.empty() || (p - clean.back()).norm() > 1e-6) clean.push_back(p);
   }
   return EgoPath(std::move(clean));
-}
-
-std::unique_ptr<OnlineChain> make_chain(const ClosedLoopRunOptions& o) {
-  if (o.variant == OnlineVariant::oracle) return nullptr;
-  std::unique_ptr<Predictor> baseline;
-  std::optional<FusionModel> fusion;
-  const bool needs_baseline = o.variant == OnlineVariant::baseline || o.variant == OnlineVariant::fused ||
-                              o.variant == OnlineVariant::external;
-  if (needs_baseline) {
-    if (o.make_baseline) {
-      baseline = o.make_baseline();
-    } else if (o.variant == OnlineVariant::external) {
-      if (o.external_command.empty()) throw InputError("variant external needs an external command (--external)");
-      BaselineOptions b;
-      b.external.command = o.external_command;
-      b.external.dt = o.predictor.dt;
-      b.external.history = o.predictor.history;
-      baseline = make_predictor("external", b);
-    } else {
-      if (o.baseline_checkpoint.empty()) {
-        throw InputError("variant " + to_string(o.variant) + " needs a baseline checkpoint (--baseline-checkpoint)");
-      }
-      BaselineOptions b;
-      b.checkpoint = o.baseline_checkpoint;
-      baseline = make_predictor("context_net", b);
-    }
-  }
-  if (o.variant == OnlineVariant::fused) {
-    if (o.fusion_checkpoint.empty()) throw InputError("variant fused needs a fusion checkpoint (--fusion-checkpoint)");
-    fusion = load_checkpoint(o.fusion_checkpoint);
-  }
-  return std::make_unique<OnlineChain>(o.variant, o.predictor, std::move(baseline), std::move(fusion));
 }
 
 // The tracks near one point (their current pieces), for the live samples.
@@ -279,7 +247,7 @@ ClosedLoopSimulation::Impl::Impl(const Scenario& scenario_in, const SimConfig& s
   folder.emplace(options.out_dir);
   if (!options.replay_commands.empty()) replay = read_replay_commands(options.replay_commands);
   try {
-    chain = make_chain(options);
+    chain = make_online_chain(options);
   } catch (const RuntimeFailure& e) {  // e.g. an external predictor that fails its handshake
     throw RuntimeFailure("scenario '" + scenario.name + "', variant " + to_string(options.variant) + ", seed " +
                          std::to_string(options.seed) + ", t=0 s (before the start): the predictor failed: " +
