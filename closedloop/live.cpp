@@ -454,12 +454,7 @@ LiveSummary run_live(const LiveRequest& req) {
   // Held before the staging folder exists: from then on SIGINT/SIGTERM end
   // the run between two SUMO steps (sim/run.cpp), and the unwinding closes
   // SUMO, joins the pipeline's worker and removes the staging folder.
-  const InterruptGuard signals;
-  try {
-    return run_live_staged(req);
-  } catch (const Interrupted& e) {
-    throw Interrupted(std::string(e.what()) + "; nothing written to " + req.out_dir + " (an earlier complete run there is kept)");
-  }
+  return run_interruptible(req.out_dir, [&] { return run_live_staged(req); });
 }
 
 }  // namespace trajfuse::sim

@@ -64,6 +64,20 @@ class Interrupted : public RuntimeFailure {
 // Throws Interrupted("interrupted by SIGTERM " + where).
 [[noreturn]] void throw_interrupted(const std::string& where);
 
+// Runs `work` (which stages its output beside out_dir and renames it last)
+// under an InterruptGuard held before the staging folder exists; an
+// interrupt's message gains what was not written.
+template <class Work>
+auto run_interruptible(const std::string& out_dir, Work&& work) {
+  const InterruptGuard signals;
+  try {
+    return work();
+  } catch (const Interrupted& e) {
+    throw Interrupted(std::string(e.what()) + "; nothing written to " + out_dir +
+                      " (an earlier complete run there is kept)");
+  }
+}
+
 // A ChildProcess with a deadline: `timeout` s after the start its group gets
 // SIGTERM, `kill_grace` s later SIGKILL. Never blocks; the caller polls (the
 // sweep runner polls many at once, run_child one).

@@ -283,12 +283,7 @@ SimulateSummary simulate(const SimulateRequest& req) {
   // As trajfuse live (closedloop/live.cpp): SIGINT/SIGTERM end the run
   // between two SUMO steps or two samples, and the unwinding closes SUMO and
   // removes the staging folder.
-  const InterruptGuard signals;
-  try {
-    return simulate_staged(req);
-  } catch (const Interrupted& e) {
-    throw Interrupted(std::string(e.what()) + "; nothing written to " + req.out_dir + " (an earlier complete run there is kept)");
-  }
+  return run_interruptible(req.out_dir, [&] { return simulate_staged(req); });
 }
 
 }  // namespace trajfuse::sim
