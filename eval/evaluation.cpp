@@ -293,8 +293,15 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
   for (int k = 0; k < kNumFusionCandidates; ++k) weight[k] = t.add_column("w_" + std::string(kCandidateNames[k]));
   // The extended variant's follow candidate: its weight only (evaluate does
   // not rebuild the candidate, so it has no ADE or k* columns here).
-  const bool has_follow = std::any_of(fused.records.begin(), fused.records.end(),
-                                      [](const FusedRecord& r) { return r.weight_count > kNumFusionCandidates; });
+  // One model wrote the file, so every record has as many weights as the first.
+  for (std::size_t i = 1; i < fused.records.size(); ++i) {
+    if (fused.records[i].weight_count != fused.records[0].weight_count) {
+      throw InputError(fused.file.where(i) + ": field 'weights' holds " +
+                       std::to_string(fused.records[i].weight_count) + " numbers, the first record " +
+                       std::to_string(fused.records[0].weight_count) + " (one model per file)");
+    }
+  }
+  const bool has_follow = !fused.records.empty() && fused.records[0].weight_count > kNumFusionCandidates;
   const std::size_t w_follow = has_follow ? t.add_column("w_follow") : 0;
   std::array<std::size_t, kNumModes> pi{};
   for (int m = 0; m < kNumModes; ++m) pi[m] = t.add_column("pi_" + std::string(kModeNames[m]));

@@ -14,6 +14,8 @@ namespace {
 void declare_keys(ConfigKeys& k, FusionConfig& c) {
   ExtendedFusionConfig& e = c.extended;
   const ValueRule heading = rule([](double x) { return x > 0 && x <= 3.15; }, "must be in (0, pi]");
+  const ValueRule follow_accel = rule([](double x) { return x > 0 && x <= 20.0; }, "must be in (0, 20] m/s^2");
+  const ValueRule follow_speed = rule([](double x) { return x > 0 && x <= 70.0; }, "must be in (0, 70] m/s");
   k.add("extended.standstill_gate.enabled", e.standstill_gate.enabled)
       .add("extended.standstill_gate.speed", e.standstill_gate.speed, {positive()})
       .add("extended.standstill_gate.steps", e.standstill_gate.steps,
@@ -32,12 +34,13 @@ void declare_keys(ConfigKeys& k, FusionConfig& c) {
       .add("extended.map.end_margin", e.map.end_margin, {non_negative()})
       .add("extended.map.lookahead", e.map.lookahead, {positive()})
       .add("extended.follow.enabled", e.follow.enabled)
-      .add("extended.follow.accel", e.follow.accel, {positive()})
-      .add("extended.follow.decel", e.follow.decel, {positive()})
-      .add("extended.follow.time_headway", e.follow.time_headway, {non_negative()})
-      .add("extended.follow.min_gap", e.follow.min_gap, {non_negative()})
-      .add("extended.follow.max_decel", e.follow.max_decel, {positive()})
-      .add("extended.follow.min_desired_speed", e.follow.min_desired_speed, {positive()})
+      // Physical ranges: beyond them the rollout overflows (1e300 m/s^2 gives inf positions).
+      .add("extended.follow.accel", e.follow.accel, {follow_accel})
+      .add("extended.follow.decel", e.follow.decel, {follow_accel})
+      .add("extended.follow.time_headway", e.follow.time_headway, {between(0.0, 10.0)})
+      .add("extended.follow.min_gap", e.follow.min_gap, {between(0.0, 50.0)})
+      .add("extended.follow.max_decel", e.follow.max_decel, {follow_accel})
+      .add("extended.follow.min_desired_speed", e.follow.min_desired_speed, {follow_speed})
       .add("extended.follow.substeps", e.follow.substeps, {between(1, 100)})
       .add("extended.regime_balance", e.regime_balance, {closed_unit()})
       .add("features.std_floor", c.std_floor, {positive()})

@@ -178,6 +178,22 @@ TEST(ExtendedGuard, TrainsExactlyAsTheSameObjectiveGuardWeight) {
   EXPECT_TRUE(differs);
 }
 
+TEST(FollowConfig, ValuesOutsidePhysicalRangesNameTheKeyAndLine) {
+  // 1e300 m/s^2 would overflow the rollout to infinite positions.
+  for (const char* kv : {"accel: 1e300", "decel: 0", "max_decel: 25", "time_headway: 11", "min_gap: -1",
+                         "min_desired_speed: 71", "substeps: 0"}) {
+    const std::string text = std::string("variant: extended\nextended:\n  follow:\n    ") + kv + "\n";
+    try {
+      fusion_config_from_yaml(text, "f.yaml");
+      FAIL() << kv;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("f.yaml:4"), std::string::npos) << what;
+      EXPECT_NE(what.find("extended.follow."), std::string::npos) << what;
+    }
+  }
+}
+
 TEST(FollowCheckpoint, FormatTwoFilesAreUnchangedWhenTheFollowKeyIsOff) {
   FusionConfig c;
   c.variant = FusionVariant::kExtended;

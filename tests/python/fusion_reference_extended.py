@@ -66,16 +66,21 @@ def find_leader(cfg, sample, x_hat):
     return best
 
 
+def gap_and_along(sample, x_hat, best):
+    """Bumper-to-bumper gap to the leader found by find_leader, and its speed along our heading."""
+    x, nb = best
+    own_len = (sample.get("size") or [0.0, 0.0])[0]
+    nb_len = (nb.get("size") or [0.0, 0.0])[0]
+    return x - 0.5 * (own_len + nb_len), nb.get("speed", 0.0) * math.cos(ref.wrap(nb.get("heading", 0.0) - x_hat[2]))
+
+
 def follow_trajectory(cfg, leader_cfg, sample, x_hat, cv, dt, horizon):
     """The follow candidate (docs/fusion.md "The follow candidate"): IDM behind the leader, else CV."""
     best = find_leader(leader_cfg, sample, x_hat)
     if best is None:
         return np.array(cv, dtype=float)
-    x, nb = best
-    own_len = (sample.get("size") or [0.0, 0.0])[0]
-    nb_len = (nb.get("size") or [0.0, 0.0])[0]
-    lead = x - 0.5 * (own_len + nb_len)
-    v_lead = max(nb.get("speed", 0.0) * math.cos(ref.wrap(nb.get("heading", 0.0) - x_hat[2])), 0.0)
+    lead, along = gap_and_along(sample, x_hat, best)
+    v_lead = max(along, 0.0)
     v = x_hat[3]
     v0 = max(v, v_lead, cfg["min_desired_speed"])
     a, b = cfg["accel"], cfg["decel"]
@@ -98,29 +103,12 @@ def follow_trajectory(cfg, leader_cfg, sample, x_hat, cv, dt, horizon):
 def leader_block(cfg, sample, x_hat, dt):
     """[present, gap, leader speed along, closing, required decel, leader accel, accel known]."""
     out = np.zeros(7)
-    q = np.array(sample["history"][-1], dtype=float)
-    th, v = x_hat[2], x_hat[3]
-    best = None
-    for nb in sample.get("neighbors") or []:
-        h = nb["history"]
-        if not h:
-            continue
-        d = np.array(h[-1], dtype=float) - q
-        x = math.cos(th) * d[0] + math.sin(th) * d[1]
-        y = -math.sin(th) * d[0] + math.cos(th) * d[1]
-        if not (0.0 < x <= cfg["range"] and abs(y) <= cfg["lane_half_width"]):
-            continue
-        if abs(ref.wrap(nb.get("heading", 0.0) - th)) > cfg["max_heading_difference"]:
-            continue
-        if best is None or x < best[0]:
-            best = (x, nb)
+    v = x_hat[3]
+    best = find_leader(cfg, sample, x_hat)
     if best is None:
         return out
-    x, nb = best
-    own_len = (sample.get("size") or [0.0, 0.0])[0]
-    nb_len = (nb.get("size") or [0.0, 0.0])[0]
-    gap = x - 0.5 * (own_len + nb_len)
-    along = nb.get("speed", 0.0) * math.cos(ref.wrap(nb.get("heading", 0.0) - th))
+    nb = best[1]
+    gap, along = gap_and_along(sample, x_hat, best)
     closing = v - along
     req = min(closing ** 2 / (2.0 * max(gap, cfg["min_gap"])), cfg["max_required_decel"]) if closing > 0 else 0.0
     out[:5] = [1.0, gap, along, closing, req]

@@ -81,10 +81,9 @@ def augment(samples, rng):
     return samples
 
 
-@pytest.fixture(scope="module")
-def trained(tmp_path_factory):
-    d = tmp_path_factory.mktemp("fusion-extended")
-    rng = random.Random(11)
+def synthetic_sets(d, seed):
+    """Train/held-out synthetic agents with context (augment) and their baselines, written to d."""
+    rng = random.Random(seed)
     train, p_train = fusion_synthetic.make_set(rng, "train", 300)
     held, p_held = fusion_synthetic.make_set(rng, "heldout", 60)
     train, held = augment(train, rng), augment(held, rng)
@@ -96,18 +95,31 @@ def trained(tmp_path_factory):
     fusion_synthetic.write_jsonl(paths["train"], train)
     fusion_synthetic.write_jsonl(paths["heldout"], held)
     fusion_synthetic.write_jsonl(paths["baseline"], p_train + p_held)
-    config = d / "fusion.yaml"
-    config.write_text("variant: extended\nextended:\n  regime_balance: 0.5\n  map: {enabled: true}\n"
-                      "network:\n  hidden: [16, 8]\n"
-                      "training:\n  epochs: 3\n  batch_size: 32\n")
-    model = d / "model.json"
+    return paths
+
+
+def train_and_fuse(d, paths, name, config_text):
+    """train-fusion with config_text, then fuse the held-out set: (model, fused) paths."""
+    config, model, fused = d / (name + ".yaml"), d / (name + ".json"), d / (name + "_fused.jsonl")
+    config.write_text(config_text)
     r = run("train-fusion", "--train", paths["train"], "--heldout", paths["heldout"],
             "--baseline", paths["baseline"], "--config", str(config), "--out", str(model), "--quiet")
     assert r.returncode == 0, r.stderr
-    fused = d / "fused.jsonl"
     r = run("fuse", "--model", str(model), "--samples", paths["heldout"], "--baseline",
             paths["baseline"], "--out", str(fused), "--quiet")
     assert r.returncode == 0, r.stderr
+    return model, fused
+
+
+SMALL = "network:\n  hidden: [16, 8]\ntraining:\n  epochs: 3\n  batch_size: 32\n"
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    d = tmp_path_factory.mktemp("fusion-extended")
+    paths = synthetic_sets(d, 11)
+    model, fused = train_and_fuse(d, paths, "model",
+                                  "variant: extended\nextended:\n  regime_balance: 0.5\n  map: {enabled: true}\n" + SMALL)
     return d, paths, model, fused
 
 
@@ -167,18 +179,9 @@ def test_train_on_gated_changes_training_not_the_forward_pass(trained):
     # the checkpoint records it, the standing cars still get exactly C_0 and
     # the numpy forward pass (which ignores the key) still matches `fuse`.
     d, paths, model, _ = trained
-    config = d / "fusion_tog.yaml"
-    config.write_text("variant: extended\nextended:\n  regime_balance: 0.5\n  map: {enabled: true}\n"
-                      "  standstill_gate: {train_on_gated: true}\n"
-                      "network:\n  hidden: [16, 8]\n"
-                      "training:\n  epochs: 3\n  batch_size: 32\n")
-    tog, fused = d / "model_tog.json", d / "fused_tog.jsonl"
-    r = run("train-fusion", "--train", paths["train"], "--heldout", paths["heldout"],
-            "--baseline", paths["baseline"], "--config", str(config), "--out", str(tog), "--quiet")
-    assert r.returncode == 0, r.stderr
-    r = run("fuse", "--model", str(tog), "--samples", paths["heldout"], "--baseline",
-            paths["baseline"], "--out", str(fused), "--quiet")
-    assert r.returncode == 0, r.stderr
+    tog, fused = train_and_fuse(d, paths, "model_tog",
+                                "variant: extended\nextended:\n  regime_balance: 0.5\n  map: {enabled: true}\n"
+                                "  standstill_gate: {train_on_gated: true}\n" + SMALL)
     doc = ext.load_checkpoint(str(tog))
     assert doc["config"]["fusion"]["extended"]["standstill_gate"]["train_on_gated"] is True
     assert "train_on_gated" not in json.dumps(ext.load_checkpoint(str(model))["config"])

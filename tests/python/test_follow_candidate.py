@@ -6,9 +6,7 @@ small format-3 checkpoint with `trajfuse train-fusion`; `trajfuse fuse` runs
 it and fusion_reference_extended.py recomputes the seven weights and the fused
 points from the samples alone, the IDM rollout included (1e-9).
 """
-import json
 import os
-import random
 import sys
 
 import numpy as np
@@ -18,34 +16,15 @@ sys.path.insert(0, os.path.dirname(__file__))
 import fusion_reference as ref  # noqa: E402
 import fusion_reference_extended as ext  # noqa: E402
 import fusion_synthetic  # noqa: E402
-from test_extended_variant import augment, read_jsonl, run  # noqa: E402
+from test_extended_variant import SMALL, read_jsonl, run, synthetic_sets, train_and_fuse  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def follow_model(tmp_path_factory):
     d = tmp_path_factory.mktemp("fusion-follow")
-    rng = random.Random(23)
-    train, p_train = fusion_synthetic.make_set(rng, "train", 300)
-    held, p_held = fusion_synthetic.make_set(rng, "heldout", 60)
-    train, held = augment(train, rng), augment(held, rng)
-    for recs, preds in ((train, p_train), (held, p_held)):
-        for s, p in zip(recs, preds):
-            p["modes"], p["probs"] = fusion_synthetic.baseline_modes(s["history"])
-    paths = {k: str(d / (k + ".jsonl")) for k in ("train", "heldout", "baseline")}
-    fusion_synthetic.write_jsonl(paths["train"], train)
-    fusion_synthetic.write_jsonl(paths["heldout"], held)
-    fusion_synthetic.write_jsonl(paths["baseline"], p_train + p_held)
-    config = d / "fusion.yaml"
-    config.write_text("variant: extended\nextended:\n  follow: {enabled: true, time_headway: 1.0, substeps: 4}\n"
-                      "network:\n  hidden: [16, 8]\n"
-                      "training:\n  epochs: 3\n  batch_size: 32\n")
-    model, fused = d / "model.json", d / "fused.jsonl"
-    r = run("train-fusion", "--train", paths["train"], "--heldout", paths["heldout"],
-            "--baseline", paths["baseline"], "--config", str(config), "--out", str(model), "--quiet")
-    assert r.returncode == 0, r.stderr
-    r = run("fuse", "--model", str(model), "--samples", paths["heldout"], "--baseline",
-            paths["baseline"], "--out", str(fused), "--quiet")
-    assert r.returncode == 0, r.stderr
+    paths = synthetic_sets(d, 23)
+    model, fused = train_and_fuse(d, paths, "model", "variant: extended\nextended:\n"
+                                  "  follow: {enabled: true, time_headway: 1.0, substeps: 4}\n" + SMALL)
     return d, paths, model, fused
 
 
@@ -118,3 +97,21 @@ def test_a_format_three_file_that_turns_the_follow_candidate_off_is_refused(foll
     assert r.returncode == 2
     assert "extended.follow.enabled" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert not os.path.exists(d / "x.jsonl")
+
+
+def test_a_fused_file_mixing_six_and_seven_weights_is_refused(follow_model):
+    d, paths, _, fused_path = follow_model
+    held_ids = {s["id"] for s in read_jsonl(paths["heldout"])}
+    held_base = d / "baseline_mixed.jsonl"
+    fusion_synthetic.write_jsonl(str(held_base), [p for p in read_jsonl(paths["baseline"]) if p["id"] in held_ids])
+    recs = read_jsonl(str(fused_path))
+    recs[3]["weights"] = recs[3]["weights"][:6]
+    recs[3]["weights"][0] += 1.0 - sum(recs[3]["weights"])  # still sums to 1
+    mixed = d / "mixed.jsonl"
+    fusion_synthetic.write_jsonl(str(mixed), recs)
+    out = d / "eval_mixed"
+    r = run("evaluate", "--samples", paths["heldout"], "--baseline", str(held_base), "--fused", str(mixed),
+            "--out", str(out))
+    assert r.returncode == 2
+    assert "mixed.jsonl:4" in r.stderr and "weights" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not os.path.exists(out)
