@@ -2,6 +2,7 @@
 // predictions -> fusion checkpoint (method.md sections 6 to 8, docs/fusion.md).
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -53,15 +54,38 @@ int run_train_fusion(const TrainFusionOptions& opt) {
       opt.predictor_config.empty() ? PredictorConfig{} : load_predictor_config(opt.predictor_config);
 
   const SampleShape shape = sample_shape(predictor.history, predictor.horizon, predictor.dt);
-  const std::vector<Sample> train = read_samples(opt.train, shape);
-  const std::vector<Sample> heldout = read_samples(opt.heldout, shape);
-  const std::vector<Prediction> baselines = read_predictions(opt.baseline, shape);
+  // The three files are read, and the two feature sets built, side by side:
+  // reading is half of a default training run and one core would sit idle.
+  // Each task is independent (const builder, its own buffers), and the
+  // results are taken in a fixed order, so a bad input is reported as the
+  // serial code would: the training file before the held-out file.
+  auto heldout_read = std::async(std::launch::async, [&] { return read_samples(opt.heldout, shape); });
+  auto baselines_read = std::async(std::launch::async, [&] { return read_predictions(opt.baseline, shape); });
+  std::vector<Sample> train;
+  try {
+    train = read_samples(opt.train, shape);
+  } catch (...) {
+    heldout_read.wait();
+    baselines_read.wait();
+    throw;
+  }
+  const std::vector<Sample> heldout = heldout_read.get();
+  const std::vector<Prediction> baselines = baselines_read.get();
   check_disjoint(train, opt.train, heldout, opt.heldout);
   const FeatureBuilder builder = make_feature_builder(predictor, config);
-  const FusionDataset train_set = build_fusion_dataset(
-      builder, train, match_baselines(train, opt.train, baselines, opt.baseline), config, opt.train);
-  const FusionDataset heldout_set = build_fusion_dataset(
-      builder, heldout, match_baselines(heldout, opt.heldout, baselines, opt.baseline), config, opt.heldout);
+  const auto train_baselines = match_baselines(train, opt.train, baselines, opt.baseline);
+  const auto heldout_baselines = match_baselines(heldout, opt.heldout, baselines, opt.baseline);
+  auto heldout_build = std::async(std::launch::async, [&] {
+    return build_fusion_dataset(builder, heldout, heldout_baselines, config, opt.heldout);
+  });
+  FusionDataset train_set;
+  try {
+    train_set = build_fusion_dataset(builder, train, train_baselines, config, opt.train);
+  } catch (...) {
+    heldout_build.wait();
+    throw;
+  }
+  const FusionDataset heldout_set = heldout_build.get();
   const double prepare_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -98,11 +98,13 @@ BENCHMARK(BM_FuseBatch)->Arg(32)->Arg(256);
 // The extended variant (docs/fusion.md "Variants"; the default of
 // configs/fusion.yaml): 106 inputs (the leader block), the standstill gate,
 // and one leader 20 m ahead of every agent, so the leader search runs.
-// follow: with the follow candidate (a seventh output, the IDM rollout).
-FusionModel extended_inference_model(bool follow) {
+// follow: with the follow candidate (a seventh output, the IDM rollout);
+// sharp: with the two sharp-turn candidates after it (two more rollouts).
+FusionModel extended_inference_model(bool follow, bool sharp = false) {
   FusionModel model;
   model.fusion.variant = FusionVariant::kExtended;
   model.fusion.extended.follow.enabled = follow;
+  model.fusion.extended.sharp_turns.enabled = sharp;
   const TrainingData& data = training_data();
   model.stats = FeatureStats::compute(data.train.features, model.fusion.std_floor);
   const int length = model.layout().length();
@@ -126,10 +128,10 @@ std::vector<Neighbor> leader_ahead(const Sample& s) {
 }
 
 // Arg: agents per call.
-void fuse_batch_extended(benchmark::State& state, bool follow) {
+void fuse_batch_extended(benchmark::State& state, bool follow, bool sharp = false) {
   const auto n = static_cast<std::size_t>(state.range(0));
   test::SyntheticSet set = test::make_synthetic_set("bench", static_cast<int>(n), 3);
-  FusionPipeline pipeline(extended_inference_model(follow));
+  FusionPipeline pipeline(extended_inference_model(follow, sharp));
   std::vector<HistoryView> histories;
   std::vector<const Trajectory*> baselines;
   std::vector<std::vector<Neighbor>> neighbours;
@@ -153,6 +155,9 @@ BENCHMARK(BM_FuseBatchExtended)->Arg(32)->Arg(256);
 // agent runs the IDM rollout (30 Euler steps) and a second leader search.
 void BM_FuseBatchFollow(benchmark::State& state) { fuse_batch_extended(state, true); }
 BENCHMARK(BM_FuseBatchFollow)->Arg(32)->Arg(256);
+// And with the sharp turns (nine outputs, 146 inputs).
+void BM_FuseBatchFollowSharp(benchmark::State& state) { fuse_batch_extended(state, true, true); }
+BENCHMARK(BM_FuseBatchFollowSharp)->Arg(32)->Arg(256);
 
 // Training of the extended variant at the paper's scale (leader block of
 // zeros-or-values from the synthetic set, no regime balance). Arg: epochs.

@@ -33,9 +33,13 @@ extended:
     max_decel: 9.0     # m/s^2, clip of the IDM's deceleration
     min_desired_speed: 1.0  # m/s, floor of v0 = max(v, v_lead, this)
     substeps: 5        # Euler steps per 0.5 s
+  sharp_turns:         # two more candidates: the unicycle turning at least yaw_rate each way
+    enabled: true      # (docs/fusion.md "The sharp-turn candidates"; checkpoint format 4)
+    yaw_rate: 0.35     # rad/s, floor of |omega| (the paper's Left/Right: 0.18)
+    accel: 0.0         # m/s^2 through the turn
   objective:           # the extended variant's own guard weight (training only; absent:
     l_guard: 0.25      # objective.l_guard below, which stays the paper's)
-  regime_balance: 0.0  # sample weights (N / (R n_r))^balance by regime; 0: none
+  regime_balance: 0.25 # sample weights (N / (R n_r))^balance by regime; 0: none
 features:
   frame: heading       # heading: origin q_now, +x along the EKF heading; translate: world axes
   std_floor: 1.0e-6    # floor on each feature's training standard deviation

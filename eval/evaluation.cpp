@@ -291,8 +291,8 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
   const std::size_t f_ade = t.add_column("fused_ade"), f_fde = t.add_column("fused_fde");
   for (int k = 0; k < kNumFusionCandidates; ++k) kstar[k] = t.add_column("kstar_" + std::string(kCandidateNames[k]));
   for (int k = 0; k < kNumFusionCandidates; ++k) weight[k] = t.add_column("w_" + std::string(kCandidateNames[k]));
-  // The extended variant's follow candidate: its weight only (evaluate does
-  // not rebuild the candidate, so it has no ADE or k* columns here).
+  // The extended variant's extra candidates: their weights only (evaluate
+  // does not rebuild them, so they have no ADE or k* columns here).
   // One model wrote the file, so every record has as many weights as the first.
   for (std::size_t i = 1; i < fused.records.size(); ++i) {
     if (fused.records[i].weight_count != fused.records[0].weight_count) {
@@ -301,8 +301,12 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
                        std::to_string(fused.records[0].weight_count) + " (one model per file)");
     }
   }
-  const bool has_follow = !fused.records.empty() && fused.records[0].weight_count > kNumFusionCandidates;
-  const std::size_t w_follow = has_follow ? t.add_column("w_follow") : 0;
+  // 7 weights: the follow candidate; 8: the two sharp turns; 9: both.
+  const int extras = fused.records.empty() ? 0 : fused.records[0].weight_count - kNumFusionCandidates;
+  std::vector<std::size_t> w_extra;
+  for (const std::string& name : extra_candidate_names(extras % 2 == 1, extras >= 2)) {
+    w_extra.push_back(t.add_column("w_" + name));
+  }
   std::array<std::size_t, kNumModes> pi{};
   for (int m = 0; m < kNumModes; ++m) pi[m] = t.add_column("pi_" + std::string(kModeNames[m]));
   const std::size_t ekf_beats = t.add_column("ekf_beats_baseline");
@@ -370,7 +374,7 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
       t.values[cand_fde[k]][i] = d[k].fde;
       t.values[weight[k]][i] = f.weights[k];
     }
-    if (has_follow) t.values[w_follow][i] = f.weights[kNumFusionCandidates];
+    for (std::size_t e = 0; e < w_extra.size(); ++e) t.values[w_extra[e]][i] = f.weights[kNumFusionCandidates + e];
     const Displacement dbar = displacement(cbar, s.future);
     t.values[cbar_ade][i] = dbar.ade;
     t.values[cbar_fde][i] = dbar.fde;

@@ -299,8 +299,9 @@ FusedRecord parse_fused_record(std::string_view line) {
       has_id = true;
     } else if (key == "weights") {
       c.numbers("weights", weights);
-      if (weights.size() != kNumFusionCandidates && weights.size() != kMaxFusionCandidates) {
-        c.fail("field 'weights' must hold 6 numbers (C_0..C_5) or 7 (and the follow candidate)");
+      if (weights.size() < kNumFusionCandidates || weights.size() > kMaxFusionCandidates) {
+        c.fail("field 'weights' must hold 6 numbers (C_0..C_5), 7 (and the follow candidate), 8 (and the two "
+               "sharp turns) or 9 (follow and sharp turns)");
       }
       r.weights.fill(0.0);
       for (std::size_t k = 0; k < weights.size(); ++k) r.weights[k] = weights[k];

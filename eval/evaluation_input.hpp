@@ -38,8 +38,9 @@ struct EvalSample {
 
 // kNumFusionCandidates (C_0 and C_1..C_5) comes from predictor/features.hpp.
 
-// One record of `trajfuse fuse`: {"id", "weights": [6 or 7], "fused": [T][2], "baseline": [T][2]}
-// (7: the extended variant's follow candidate is the last),
+// One record of `trajfuse fuse`: {"id", "weights": [6 to 9], "fused": [T][2], "baseline": [T][2]}
+// (the extended variant's extra candidates after C_0..C_5: 7 the follow
+// candidate, 8 the two sharp turns, 9 both; extra_candidate_names),
 // with `fuse --all-modes` also "modes": [K][T][2] (every baseline mode fused)
 // and "probs": [K] (the baseline's).
 struct FusedRecord {

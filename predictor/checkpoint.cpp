@@ -14,10 +14,10 @@ namespace {
 using Json = nlohmann::ordered_json;
 using Reader = JsonFieldReader;
 
-std::vector<std::string> candidate_names(const FeatureLayout& layout) {
+std::vector<std::string> candidate_names(const FusionConfig& fusion) {
   std::vector<std::string> names = {"baseline"};
   for (auto m : kModeNames) names.emplace_back(m);
-  if (layout.extra > 0) names.emplace_back("follow");
+  for (auto& e : extra_candidate_names(fusion.follow_candidate(), fusion.sharp_turns())) names.push_back(e);
   return names;
 }
 
@@ -40,7 +40,10 @@ nlohmann::ordered_json layout_to_json(const FeatureLayout& l, const FusionConfig
     offset += kLeaderContextSize;
   }
   if (fusion.map_context()) add("map_context", offset, kMapContextSize);
-  if (l.extra > 0) add("follow_minus_baseline", l.follow_offset(), l.trajectory_size());
+  const auto extras = extra_candidate_names(fusion.follow_candidate(), fusion.sharp_turns());
+  for (std::size_t i = 0; i < extras.size(); ++i) {
+    add(extras[i] + "_minus_baseline", l.extra_offset(static_cast<int>(i)), l.trajectory_size());
+  }
   return blocks;
 }
 
@@ -71,6 +74,7 @@ std::string checkpoint_to_text(const FusionModel& m) {
   const FeatureLayout layout = m.layout();
   nlohmann::ordered_json j;
   j["format"] = m.fusion.is_paper()            ? kFusionCheckpointFormat
+                : m.fusion.sharp_turns()      ? kFusionCheckpointFormatSharpTurns
                 : m.fusion.follow_candidate() ? kFusionCheckpointFormatFollow
                                               : kFusionCheckpointFormatExtended;
   j["provenance"] = m.provenance;
@@ -89,7 +93,7 @@ std::string checkpoint_to_text(const FusionModel& m) {
   nlohmann::ordered_json network;
   network["hidden_activation"] = "relu";
   network["output"] = "softmax";
-  network["candidates"] = candidate_names(layout);
+  network["candidates"] = candidate_names(m.fusion);
   network["layers"] = dense_layers_to_json(m.network);
   j["network"] = std::move(network);
 
@@ -123,7 +127,8 @@ std::string checkpoint_to_text(const FusionModel& m) {
 FusionModel checkpoint_from_text(const std::string& text, const std::string& name) {
   const Json j = open_sealed(text, name,
                              std::vector<std::string>{kFusionCheckpointFormat, kFusionCheckpointFormatExtended,
-                                                      kFusionCheckpointFormatFollow});
+                                                      kFusionCheckpointFormatFollow,
+                                                      kFusionCheckpointFormatSharpTurns});
   Reader r(name);
   FusionModel m;
   m.provenance = r.object(j, "provenance", "");
@@ -134,18 +139,24 @@ FusionModel checkpoint_from_text(const std::string& text, const std::string& nam
   // Format 1 predates variants: its config has no `variant` and is the paper.
   const std::string format = r.string(j, "format", "");
   const bool follow_format = format == kFusionCheckpointFormatFollow;
-  const bool extended_format = follow_format || format == kFusionCheckpointFormatExtended;
+  const bool sharp_format = format == kFusionCheckpointFormatSharpTurns;
+  const bool extended_format = follow_format || sharp_format || format == kFusionCheckpointFormatExtended;
   if (extended_format != fusion.contains("variant")) {
-    r.fail("config.fusion.variant", extended_format ? "is required in formats 2 and 3" : "is not allowed in format 1");
+    r.fail("config.fusion.variant", extended_format ? "is required in formats 2 to 4" : "is not allowed in format 1");
   }
   m.fusion = fusion_config_from_yaml(fusion.dump(), name + ": config.fusion", FusionVariant::kPaper);
   if (extended_format == m.fusion.is_paper()) {
-    r.fail("config.fusion.variant", "disagrees with the format (1: paper, 2 and 3: extended)");
+    r.fail("config.fusion.variant", "disagrees with the format (1: paper, 2 to 4: extended)");
   }
-  // Format 3 is format 2 plus the follow candidate, and only that.
-  if (follow_format != m.fusion.follow_candidate()) {
+  // Format 3 is format 2 plus the follow candidate, and only that; format 4
+  // is format 2 plus the sharp turns, with or without the follow candidate.
+  if (sharp_format != m.fusion.sharp_turns()) {
+    r.fail("config.fusion.extended.sharp_turns.enabled",
+           sharp_format ? "must be true in format 4" : "is only allowed in format 4");
+  }
+  if (!sharp_format && follow_format != m.fusion.follow_candidate()) {
     r.fail("config.fusion.extended.follow.enabled",
-           follow_format ? "must be true in format 3" : "is only allowed in format 3");
+           follow_format ? "must be true in format 3" : "is only allowed in formats 3 and 4");
   }
   const FeatureLayout layout = m.layout();
 

@@ -22,6 +22,10 @@ inline constexpr const char* kFusionCheckpointFormatExtended = "trajfuse.fusion-
 // Format 2 with the follow candidate (a seventh output): a build that knows
 // only formats 1 and 2 refuses it on its `format` line.
 inline constexpr const char* kFusionCheckpointFormatFollow = "trajfuse.fusion-checkpoint/3";
+// Format 2 with the two sharp-turn candidates (and the follow candidate as
+// config.fusion.extended.follow.enabled says, before them): a build that
+// knows only formats 1 to 3 refuses it on its `format` line.
+inline constexpr const char* kFusionCheckpointFormatSharpTurns = "trajfuse.fusion-checkpoint/4";
 
 // Provenance of a model trained now: trajfuse version, git commit, build type,
 // the hash of the resolved configs, the seed, and `inputs` (caller's record of

@@ -36,7 +36,8 @@ FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame fr
 
 FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame,
                                const LeaderContextConfig* leader, const MapContextConfig* map,
-                               const FollowCandidateConfig* follow, const LeaderContextConfig* follow_search)
+                               const FollowCandidateConfig* follow, const LeaderContextConfig* follow_search,
+                               const SharpTurnConfig* sharp_turns)
     : FeatureBuilder(predictor, frame) {
   if (leader) {
     leader_ = true;
@@ -53,8 +54,23 @@ FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame fr
     follow_ = true;
     follow_config_ = *follow;
     follow_search_ = *follow_search;
-    layout_.extra = 1;
+    layout_.extra += 1;
   }
+  if (sharp_turns) {
+    sharp_turns_ = true;
+    sharp_turns_config_ = *sharp_turns;
+    layout_.extra += 2;
+  }
+}
+
+std::vector<std::string> extra_candidate_names(bool follow, bool sharp_turns) {
+  std::vector<std::string> names;
+  if (follow) names.emplace_back("follow");
+  if (sharp_turns) {
+    names.emplace_back("sharp_left");
+    names.emplace_back("sharp_right");
+  }
+  return names;
 }
 
 void map_features(const MapContextConfig& c, const Point2& now, double heading, const AgentContext* context,
@@ -192,6 +208,18 @@ void FeatureBuilder::prepare(HistoryView history, FusionInputs& in) const {
   const int horizon = layout_.horizon;
   for (int k = 0; k < kNumModes; ++k) in.world[k + 1] = in.ekf.candidates[k];
   for (int k = 1; k < kNumFusionCandidates; ++k) to_local(in.frame, in.world[k], horizon, in.local[k]);
+  if (sharp_turns_) {
+    // After the follow candidate when there is one. They need no C_0 and no
+    // context, so K baseline modes share them.
+    const int first = kNumFusionCandidates + (follow_ ? 1 : 0);
+    const SharpTurnConfig& c = sharp_turns_config_;
+    const double omega_rep = in.ekf.omega_rep;
+    const UnicycleModel::Control left(c.accel, std::max(omega_rep, c.yaw_rate));
+    const UnicycleModel::Control right(c.accel, std::min(omega_rep, -c.yaw_rate));
+    generator_.rollout(in.ekf.state, left, in.world[first]);
+    generator_.rollout(in.ekf.state, right, in.world[first + 1]);
+    for (int k = first; k < first + 2; ++k) to_local(in.frame, in.world[k], horizon, in.local[k]);
+  }
 }
 
 void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, FusionInputs& in,
@@ -217,7 +245,7 @@ void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, F
   }
   if (follow_) {
     // C_{M+1}: behind the leader the IDM's speed; no leader: the CV candidate.
-    const int k = kNumModes + 1;
+    const int k = kNumFusionCandidates;
     const LeaderMatch m = find_leader(follow_search_, history.back(), in.ekf.state[UnicycleModel::THETA], context);
     if (m.nb) {
       follow_candidate(follow_config_, in.ekf.state, FollowLeader{m.gap, m.along}, generator_.config().dt, horizon,
@@ -226,9 +254,12 @@ void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, F
       in.world[k] = in.world[1];
     }
     to_local(in.frame, in.world[k], horizon, in.local[k]);
-    const double* ck = in.local[k].data();
-    const double* c0 = in.local[0].data();
-    const auto base = static_cast<std::size_t>(layout_.follow_offset());
+  }
+  // C - C_0 of every extra candidate ends phi.
+  const double* c0 = in.local[0].data();
+  for (int i = 0; i < layout_.extra; ++i) {
+    const double* ck = in.local[kNumFusionCandidates + i].data();
+    const auto base = static_cast<std::size_t>(layout_.extra_offset(i));
     for (int j = 0; j < layout_.trajectory_size(); ++j) features[base + j] = ck[j] - c0[j];
   }
 }

@@ -18,10 +18,30 @@
 namespace trajfuse {
 
 // Candidates fused: C_0 (baseline) and the EKF modes C_1..C_M (the paper);
-// the extended variant may add the follow candidate C_{M+1}
-// (follow_candidate.hpp), hence room for one more.
+// the extended variant may add, in this order, the follow candidate
+// (follow_candidate.hpp) and the two sharp-turn candidates (SharpTurnConfig),
+// hence room for three more.
 inline constexpr int kNumFusionCandidates = kNumModes + 1;
-inline constexpr int kMaxFusionCandidates = kNumFusionCandidates + 1;
+inline constexpr int kMaxExtraCandidates = 3;
+inline constexpr int kMaxFusionCandidates = kNumFusionCandidates + kMaxExtraCandidates;
+
+// The two sharp-turn candidates of the extended variant (docs/fusion.md "The
+// sharp-turn candidates"): the unicycle from x_hat under the constant control
+// (accel, max(omega_rep, yaw_rate)) and (accel, min(omega_rep, -yaw_rate)).
+// Why: the paper's Left and Right floor the yaw rate at 0.18 rad/s, a curve
+// of about 45 m radius at 8 m/s, while a junction turn is nearer 0.35 rad/s;
+// a convex combination cannot reach past its widest candidate, so a turn
+// sharper than the floor that has not yet shown in omega_rep is out of reach.
+// With both floors the weights span the yaw rates between.
+struct SharpTurnConfig {
+  bool enabled = false;
+  double yaw_rate = 0.35;  // rad/s, the floor of |omega| (above the paper's 0.18)
+  double accel = 0.0;      // m/s^2 through the turn (negative: braking)
+};
+
+// The names of the extra candidates, in their order (checkpoint
+// network.candidates, evaluate's weight columns).
+std::vector<std::string> extra_candidate_names(bool follow, bool sharp_turns);
 inline constexpr int kMotionSummarySize = 5;
 
 enum class FeatureFrame { kHeading, kTranslate };
@@ -118,7 +138,7 @@ struct FeatureLayout {
   int horizon = 6;
   int modes = kNumModes;
   int context = 0;  // kLeaderContextSize with leader context + kMapContextSize with map context
-  int extra = 0;    // candidates beyond C_0..C_M: 1 with the follow candidate, whose C - C_0 ends phi
+  int extra = 0;    // candidates beyond C_0..C_M (follow, then sharp left and right); their C - C_0 end phi
 
   int trajectory_size() const { return 2 * horizon; }
   int baseline_offset() const { return 0; }
@@ -129,8 +149,9 @@ struct FeatureLayout {
   int onehot_offset() const { return probs_offset() + modes; }
   int summary_offset() const { return onehot_offset() + modes; }
   int context_offset() const { return summary_offset() + kMotionSummarySize; }
-  int follow_offset() const { return context_offset() + context; }
-  int length() const { return follow_offset() + extra * trajectory_size(); }
+  // C - C_0 of the i-th extra candidate (C_{M+1+i}).
+  int extra_offset(int i) const { return context_offset() + context + i * trajectory_size(); }
+  int length() const { return extra_offset(extra); }
   // The network's outputs: C_0, the M modes and the extra candidates.
   int candidates() const { return modes + 1 + extra; }
 };
@@ -155,12 +176,12 @@ struct FrameTransform {
 FrameTransform make_feature_frame(FeatureFrame frame, const Point2& now, double heading);
 
 // Everything fusion needs about one agent: the EKF output, the frame, and the
-// candidates C_0..C_M (and the follow candidate C_{M+1} when the layout has
-// it) in both frames. Fixed capacity, no allocation.
+// candidates C_0..C_M (and the extra candidates C_{M+1}.. when the layout
+// has them) in both frames. Fixed capacity, no allocation.
 struct FusionInputs {
   CandidateSet ekf;
   FrameTransform frame;
-  std::array<Trajectory, kMaxFusionCandidates> world;  // C_0..C_M(+1), world frame
+  std::array<Trajectory, kMaxFusionCandidates> world;  // C_0..C_M and extras, world frame
   std::array<Trajectory, kMaxFusionCandidates> local;  // the same in the feature frame
 };
 
@@ -172,9 +193,10 @@ class FeatureBuilder {
   // variant; a null config leaves its block out).
   // `follow` adds the follow candidate; its leader is found with `leader`'s
   // search rules (required then, whether or not the leader block is on).
+  // `sharp_turns` adds the two sharp-turn candidates after it.
   FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame, const LeaderContextConfig* leader,
                  const MapContextConfig* map, const FollowCandidateConfig* follow = nullptr,
-                 const LeaderContextConfig* follow_search = nullptr);
+                 const LeaderContextConfig* follow_search = nullptr, const SharpTurnConfig* sharp_turns = nullptr);
 
   // history: config.history finite points; baseline: config.horizon points.
   // Throws InputError otherwise. Fills `inputs` and writes phi into
@@ -183,8 +205,9 @@ class FeatureBuilder {
              std::span<double> features, const AgentContext* context = nullptr) const;
   // build() in two halves, so that K baseline modes of one agent share one
   // EKF run (K-mode fusion, docs/fusion.md): prepare() validates the history
-  // and fills everything but C_0 (EKF, frame, C_1..C_M); assemble() puts
-  // `baseline` in as C_0 and writes phi. build() = prepare() + assemble(),
+  // and fills everything but C_0 (EKF, frame, C_1..C_M, the sharp turns);
+  // assemble() puts `baseline` in as C_0, adds the follow candidate (its
+  // leader comes with the context) and writes phi. build() = prepare() + assemble(),
   // the same arithmetic, so the numbers are identical.
   void prepare(HistoryView history, FusionInputs& inputs) const;
   void assemble(HistoryView history, const Trajectory& baseline, FusionInputs& inputs,
@@ -205,6 +228,8 @@ class FeatureBuilder {
   bool follow_ = false;
   FollowCandidateConfig follow_config_;
   LeaderContextConfig follow_search_;
+  bool sharp_turns_ = false;
+  SharpTurnConfig sharp_turns_config_;
 };
 
 // phi from candidates already in the feature frame (C_0..C_M), the mode

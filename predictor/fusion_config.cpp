@@ -42,6 +42,10 @@ void declare_keys(ConfigKeys& k, FusionConfig& c) {
       .add("extended.follow.max_decel", e.follow.max_decel, {follow_accel})
       .add("extended.follow.min_desired_speed", e.follow.min_desired_speed, {follow_speed})
       .add("extended.follow.substeps", e.follow.substeps, {between(1, 100)})
+      .add("extended.sharp_turns.enabled", e.sharp_turns.enabled)
+      .add("extended.sharp_turns.yaw_rate", e.sharp_turns.yaw_rate,
+           {rule([](double x) { return x > 0 && x <= 1.0; }, "must be in (0, 1] rad/s")})
+      .add("extended.sharp_turns.accel", e.sharp_turns.accel, {between(-10.0, 5.0)})
       .add("extended.regime_balance", e.regime_balance, {closed_unit()})
       .add("features.std_floor", c.std_floor, {positive()})
       .add("network.hidden", c.hidden, {rule([](double h) { return h >= 1 && h <= 4096; },
@@ -171,6 +175,10 @@ nlohmann::ordered_json fusion_config_to_json(const FusionConfig& c) {
                                {"max_decel", e.follow.max_decel},
                                {"min_desired_speed", e.follow.min_desired_speed},
                                {"substeps", e.follow.substeps}};
+  }
+  if (e.sharp_turns.enabled) {
+    j["extended"]["sharp_turns"] = {
+        {"enabled", true}, {"yaw_rate", e.sharp_turns.yaw_rate}, {"accel", e.sharp_turns.accel}};
   }
   if (e.l_guard) j["extended"]["objective"] = {{"l_guard", *e.l_guard}};
   return j;

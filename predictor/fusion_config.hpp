@@ -38,6 +38,9 @@ struct ExtendedFusionConfig {
   // with `leader`'s search rules. Written into checkpoints only when enabled
   // (format 3), so format-2 files stay byte for byte what they were.
   FollowCandidateConfig follow;
+  // The two sharp-turn candidates (features.hpp), after the follow
+  // candidate. Written into checkpoints only when enabled (format 4).
+  SharpTurnConfig sharp_turns;
   // Training only: the guard weight of the extended variant's objective, in
   // place of objective.l_guard, so that `variant: paper` in the same file is
   // still the paper's objective. Absent: objective.l_guard. Written into
@@ -57,6 +60,7 @@ struct FusionConfig {
   bool leader_context() const { return !is_paper() && extended.leader.enabled; }
   bool map_context() const { return !is_paper() && extended.map.enabled; }
   bool follow_candidate() const { return !is_paper() && extended.follow.enabled; }
+  bool sharp_turns() const { return !is_paper() && extended.sharp_turns.enabled; }
   double regime_balance() const { return is_paper() ? 0.0 : extended.regime_balance; }
   // The objective training uses: `objective`, with the extended variant's
   // own guard weight when it has one.

@@ -46,7 +46,7 @@ struct FusionModel {
     return FeatureLayout{predictor.horizon, kNumModes,
                          (fusion.leader_context() ? kLeaderContextSize : 0) +
                              (fusion.map_context() ? kMapContextSize : 0),
-                         fusion.follow_candidate() ? 1 : 0};
+                         (fusion.follow_candidate() ? 1 : 0) + (fusion.sharp_turns() ? 2 : 0)};
   }
 };
 
@@ -56,7 +56,8 @@ inline FeatureBuilder make_feature_builder(const PredictorConfig& predictor, con
   if (fusion.is_paper()) return FeatureBuilder(predictor, fusion.frame);
   return FeatureBuilder(predictor, fusion.frame, fusion.leader_context() ? &fusion.extended.leader : nullptr,
                         fusion.map_context() ? &fusion.extended.map : nullptr,
-                        fusion.follow_candidate() ? &fusion.extended.follow : nullptr, &fusion.extended.leader);
+                        fusion.follow_candidate() ? &fusion.extended.follow : nullptr, &fusion.extended.leader,
+                        fusion.sharp_turns() ? &fusion.extended.sharp_turns : nullptr);
 }
 
 }  // namespace trajfuse

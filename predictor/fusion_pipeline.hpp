@@ -18,8 +18,9 @@
 namespace trajfuse {
 
 struct FusionResult {
-  // w_0 (baseline), w_1..w_M (EKF modes), then w_{M+1} (follow) when the
-  // model has it; the first `count` entries are the weights, the rest 0.
+  // w_0 (baseline), w_1..w_M (EKF modes), then the extra candidates the
+  // model has (follow, sharp left, sharp right: extra_candidate_names); the
+  // first `count` entries are the weights, the rest 0.
   std::array<double, kMaxFusionCandidates> weights{};
   int count = kNumFusionCandidates;
   Trajectory fused;  // world frame, T points

@@ -100,7 +100,7 @@ TEST(FollowFeatures, CandidateEndsPhiAndIsTheCvCandidateWithoutALeader) {
   const PredictorConfig p;
   const FeatureBuilder b = make_feature_builder(p, c);
   EXPECT_EQ(b.layout().candidates(), 7);
-  EXPECT_EQ(b.layout().follow_offset(), 99 + kLeaderContextSize + kMapContextSize);
+  EXPECT_EQ(b.layout().extra_offset(0), 99 + kLeaderContextSize + kMapContextSize);
   EXPECT_EQ(b.layout().length(), 110 + 12);
   const auto h = follow_cruising();
   Trajectory c0(6, 2);
@@ -127,17 +127,7 @@ FusionModel small_follow_model(double objective_guard = 1.0, std::optional<doubl
   c.extended.follow.enabled = true;
   c.objective.l_guard = objective_guard;
   c.extended.l_guard = extended_guard;
-  const PredictorConfig p;
-  const FeatureBuilder builder = make_feature_builder(p, c);
-  auto data = [&](const char* name, int n, int seed) {
-    test::SyntheticSet set = test::make_synthetic_set(name, n, seed);
-    std::vector<const Trajectory*> baselines;
-    for (const auto& s : set.baselines) baselines.push_back(&s.most_probable());
-    return build_fusion_dataset(builder, set.samples, baselines, c, name);
-  };
-  FusionModel m = train_fusion(p, c, data("t", 300, 31), data("h", 100, 32));
-  m.provenance = {{"note", "test"}};
-  return m;
+  return test::small_model_of(c, 300, 31, 100, 32);
 }
 
 TEST(FollowCheckpoint, IsFormatThreeWithSevenOutputsAndRoundTrips) {

@@ -2,6 +2,7 @@
 // and exit code 2 with a clear line for bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -94,6 +95,31 @@ TEST(TrainFusionCommand, MissingBaselineIdsAreNamedAndExitTwo) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no baseline prediction for 100 of 200 samples"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("'train-100'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(f.dir.file("m.json")));
+}
+
+// The three inputs are read side by side; the error reported is still the
+// one the serial order meets first (training file, then held-out, then the
+// baselines), in one line, whichever reader finishes first.
+TEST(TrainFusionCommand, WithEveryInputBadTheTrainingFileIsNamedThenTheHeldOutFile) {
+  Files f;
+  const auto corrupt = [](const std::string& path, int line) {
+    std::istringstream in(test::read_file(path));
+    std::string l, text;
+    for (int i = 1; std::getline(in, l); ++i) text += (i == line ? std::string("{\"id\": 1,") : l) + "\n";
+    test::write_file(path, text);
+  };
+  corrupt(f.heldout, 2);
+  corrupt(f.baseline, 3);
+  const auto held = test::run_cli(f.train_args(f.dir.file("m.json")));
+  EXPECT_EQ(held.exit_code, 2);
+  EXPECT_NE(held.err.find("heldout.jsonl:2"), std::string::npos) << held.err;
+  EXPECT_EQ(std::count(held.err.begin(), held.err.end(), '\n'), 1) << held.err;
+  corrupt(f.train, 150);
+  const auto train = test::run_cli(f.train_args(f.dir.file("m.json")));
+  EXPECT_EQ(train.exit_code, 2);
+  EXPECT_NE(train.err.find("train.jsonl:150"), std::string::npos) << train.err;
+  EXPECT_EQ(std::count(train.err.begin(), train.err.end(), '\n'), 1) << train.err;
   EXPECT_FALSE(std::filesystem::exists(f.dir.file("m.json")));
 }
 

@@ -20,6 +20,8 @@ TEST(FusionConfig, ShippedFileIsTheExtendedVariantWithTheDefaultsInCode) {
   FusionConfig expected;
   expected.variant = FusionVariant::kExtended;
   expected.extended.follow.enabled = true;
+  expected.extended.sharp_turns.enabled = true;
+  expected.extended.regime_balance = 0.25;
   expected.extended.l_guard = 0.25;
   EXPECT_EQ(dump_json(fusion_config_to_json(file)), dump_json(fusion_config_to_json(expected)));
   const std::string text = read_text_file(test::source_dir() + "/configs/fusion.yaml");

@@ -1,6 +1,7 @@
 #pragma once
 // A small trained fusion model shared by the checkpoint, pipeline and CLI tests.
 #include "predictor/fusion_data.hpp"
+#include "predictor/fusion_model.hpp"
 #include "predictor/fusion_training.hpp"
 #include "tests/predictor/test_fusion_synthetic.hpp"
 
@@ -28,6 +29,24 @@ inline FusionModel small_trained_model(FeatureFrame frame = FeatureFrame::kHeadi
   const double beta = c.objective.smooth_l1_beta;
   FusionModel m = train_fusion(p, c, synthetic_dataset(make_synthetic_set("t", 300, 21), builder, beta),
                                synthetic_dataset(make_synthetic_set("h", 100, 22), builder, beta));
+  m.provenance = {{"note", "test"}};
+  return m;
+}
+
+// A small model of any fusion config (extended variants included), trained
+// on `train_n` synthetic agents of seed `train_seed` and held out on
+// `heldout_n` of `heldout_seed`, with the config's own feature builder.
+inline FusionModel small_model_of(const FusionConfig& c, int train_n, int train_seed, int heldout_n,
+                                  int heldout_seed) {
+  const PredictorConfig p;
+  const FeatureBuilder builder = make_feature_builder(p, c);
+  auto data = [&](const char* name, int n, int seed) {
+    const SyntheticSet set = make_synthetic_set(name, n, seed);
+    std::vector<const Trajectory*> baselines;
+    for (const auto& b : set.baselines) baselines.push_back(&b.most_probable());
+    return build_fusion_dataset(builder, set.samples, baselines, c, name);
+  };
+  FusionModel m = train_fusion(p, c, data("t", train_n, train_seed), data("h", heldout_n, heldout_seed));
   m.provenance = {{"note", "test"}};
   return m;
 }

@@ -197,17 +197,7 @@ TEST(RegimeWeights, InverseFrequencyToThePowerOfTheBalanceWithMeanOne) {
 FusionModel small_extended_model() {
   FusionConfig c = test::small_fusion_config();
   c.variant = FusionVariant::kExtended;
-  const PredictorConfig p;
-  const FeatureBuilder builder = make_feature_builder(p, c);
-  auto data = [&](const char* name, int n, int seed) {
-    test::SyntheticSet set = test::make_synthetic_set(name, n, seed);
-    std::vector<const Trajectory*> baselines;
-    for (const auto& b : set.baselines) baselines.push_back(&b.most_probable());
-    return build_fusion_dataset(builder, set.samples, baselines, c, name);
-  };
-  FusionModel m = train_fusion(p, c, data("t", 300, 21), data("h", 100, 22));
-  m.provenance = {{"note", "test"}};
-  return m;
+  return test::small_model_of(c, 300, 21, 100, 22);
 }
 
 TEST(ExtendedCheckpoint, IsFormatTwoWithTheLeaderBlockAndRoundTrips) {

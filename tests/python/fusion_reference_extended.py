@@ -21,7 +21,8 @@ def load_checkpoint(path):
     at = raw.rfind(CHECKSUM_KEY.encode())
     if doc["checksum"] != "fnv1a64:" + ref.fnv1a64_hex(raw[:at]):
         raise ValueError("checksum mismatch")
-    if doc["format"] not in ("trajfuse.fusion-checkpoint/2", "trajfuse.fusion-checkpoint/3"):
+    if doc["format"] not in ("trajfuse.fusion-checkpoint/2", "trajfuse.fusion-checkpoint/3",
+                             "trajfuse.fusion-checkpoint/4"):
         raise ValueError("not an extended checkpoint: " + doc["format"])
     return doc
 
@@ -98,6 +99,20 @@ def follow_trajectory(cfg, leader_cfg, sample, x_hat, cv, dt, horizon):
             lead += v_lead * h
         points.append([x_hat[0] + s * math.cos(x_hat[2]), x_hat[1] + s * math.sin(x_hat[2])])
     return np.array(points)
+
+
+def sharp_turn_trajectories(cfg, predictor_cfg, x_hat, omega_rep):
+    """The two sharp-turn candidates (docs/fusion.md "The sharp-turn candidates"):
+    the unicycle from x_hat under (accel, max(omega_rep, yaw_rate)) and (accel, min(omega_rep, -yaw_rate))."""
+    pred = ref.Predictor(predictor_cfg)
+    out = []
+    for om in (max(omega_rep, cfg["yaw_rate"]), min(omega_rep, -cfg["yaw_rate"])):
+        x, traj = np.array(x_hat, dtype=float), []
+        for _ in range(pred.horizon):
+            x = pred.f(x, np.array([cfg["accel"], om]))
+            traj.append([x[0], x[1]])
+        out.append(np.array(traj))
+    return out
 
 
 def leader_block(cfg, sample, x_hat, dt):
@@ -179,22 +194,27 @@ def fuse(doc, sample, c0):
     ext = doc["config"]["fusion"]["extended"]
     dt = doc["config"]["predictor"]["sample"]["dt"]
     phi, world, x_hat = paper_phi(doc, sample["history"], c0)
+    omega_rep = phi[-3]  # s = [v, a_rep, omega_rep, ...] ends the paper's phi
     if ext["leader"]["enabled"]:
         phi = np.concatenate([phi, leader_block(ext["leader"], sample, x_hat, dt)])
     if ext["map"]["enabled"]:
         phi = np.concatenate([phi, map_block(ext["map"], sample, x_hat)])
-    follow = ext.get("follow", {}).get("enabled", False)
-    if follow:
-        horizon = len(c0)
-        world = world + [follow_trajectory(ext["follow"], ext["leader"], sample, x_hat, world[1], dt, horizon)]
+    extras = []
+    if ext.get("follow", {}).get("enabled", False):
+        extras.append(follow_trajectory(ext["follow"], ext["leader"], sample, x_hat, world[1], dt, len(c0)))
+    if ext.get("sharp_turns", {}).get("enabled", False):
+        extras += sharp_turn_trajectories(ext["sharp_turns"], doc["config"]["predictor"], x_hat, omega_rep)
+    if extras:
         if doc["features"]["frame"] == "heading":
             c, s = math.cos(x_hat[2]), math.sin(x_hat[2])
         else:
             c, s = 1.0, 0.0
         rot = np.array([[c, s], [-s, c]])
         origin = np.array(sample["history"][-1], dtype=float)
-        local = [((p - origin) @ rot.T).reshape(-1) for p in (world[0], world[-1])]
-        phi = np.concatenate([phi, local[1] - local[0]])
+        local0 = ((world[0] - origin) @ rot.T).reshape(-1)
+        for traj in extras:
+            phi = np.concatenate([phi, ((traj - origin) @ rot.T).reshape(-1) - local0])
+        world = world + extras
     assert phi.size == doc["features"]["length"]
     a = (phi - np.array(doc["features"]["mean"])) / np.array(doc["features"]["std"])
     layers = doc["network"]["layers"]

@@ -111,6 +111,20 @@ def train_and_fuse(d, paths, name, config_text):
     return model, fused
 
 
+def evaluate_heldout(d, paths, fused_path, tag):
+    """`evaluate` of the held-out set with its fused file: (header, rows, fused records by id) of per_sample.csv."""
+    out = d / ("eval_" + tag)
+    held_ids = {s["id"] for s in read_jsonl(paths["heldout"])}
+    held_base = d / ("baseline_heldout_" + tag + ".jsonl")
+    fusion_synthetic.write_jsonl(str(held_base), [p for p in read_jsonl(paths["baseline"]) if p["id"] in held_ids])
+    r = run("evaluate", "--samples", paths["heldout"], "--baseline", str(held_base),
+            "--fused", str(fused_path), "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    lines = open(out / "per_sample.csv").readlines()
+    header = lines[0].strip().split(",")
+    return header, [line.strip().split(",") for line in lines[1:]], {f["id"]: f for f in read_jsonl(str(fused_path))}
+
+
 SMALL = "network:\n  hidden: [16, 8]\ntraining:\n  epochs: 3\n  batch_size: 32\n"
 
 

@@ -16,7 +16,8 @@ sys.path.insert(0, os.path.dirname(__file__))
 import fusion_reference as ref  # noqa: E402
 import fusion_reference_extended as ext  # noqa: E402
 import fusion_synthetic  # noqa: E402
-from test_extended_variant import SMALL, read_jsonl, run, synthetic_sets, train_and_fuse  # noqa: E402
+from test_extended_variant import (SMALL, evaluate_heldout, read_jsonl, run, synthetic_sets,  # noqa: E402
+                                   train_and_fuse)
 
 
 @pytest.fixture(scope="module")
@@ -68,18 +69,9 @@ def test_standing_cars_get_exactly_the_baseline_among_seven(follow_model):
 
 def test_evaluate_reads_seven_weights_and_reports_the_follow_weight(follow_model):
     d, paths, _, fused_path = follow_model
-    out = d / "eval"
-    held_ids = {s["id"] for s in read_jsonl(paths["heldout"])}
-    held_base = d / "baseline_heldout.jsonl"
-    fusion_synthetic.write_jsonl(str(held_base), [p for p in read_jsonl(paths["baseline"]) if p["id"] in held_ids])
-    r = run("evaluate", "--samples", paths["heldout"], "--baseline", str(held_base),
-            "--fused", str(fused_path), "--out", str(out))
-    assert r.returncode == 0, r.stderr
-    header = open(out / "per_sample.csv").readline().strip().split(",")
+    header, rows, fused = evaluate_heldout(d, paths, fused_path, "follow")
     assert "w_follow" in header
-    rows = [line.strip().split(",") for line in open(out / "per_sample.csv").readlines()[1:]]
     col = header.index("w_follow")
-    fused = {rec["id"]: rec for rec in read_jsonl(str(fused_path))}
     ids = header.index("id")
     for row in rows:
         assert abs(float(row[col]) - fused[row[ids]]["weights"][6]) < 1e-12
