@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace trajfuse {
 
@@ -29,14 +30,72 @@ void affine_portable(const double* w, const double* b, const double* x, int out,
   }
 }
 
-// AVX2 + FMA: tiles of 16 outputs x 2 inputs held in 8 registers while j
-// runs, so every weight is loaded once per pair of agents; an odd last input
-// runs on its own (32-output tiles), and outputs beyond the last full tile
-// use scalar FMAs in the same order.
+// AVX2 + FMA: tiles of 8 outputs x 4 inputs held in 8 registers while j
+// runs, so every weight is read from cache once per four agents (the two
+// hidden layers' weights, 280 KB for the default, live in L2, and reading
+// them was the bound), then one tile of 4 outputs (the last layer's 7 or 9
+// logits); two or three agents left over run in tiles of 16 outputs x 2, a
+// last odd one on its own (32-output tiles), and outputs beyond the last full
+// tile use scalar FMAs in the same order.
 __attribute__((target("avx2,fma"))) void affine_avx2(const double* w, const double* b, const double* x, int out,
                                                       int in, int n, bool relu, double* y) {
-  const int rows = out - out % 16;
   int c = 0;
+  const int rows8 = out - out % 8;
+  for (; c + 3 < n; c += 4) {
+    const double* xs[4];
+    double* ys[4];
+    for (int k = 0; k < 4; ++k) {
+      xs[k] = x + static_cast<std::ptrdiff_t>(c + k) * in;
+      ys[k] = y + static_cast<std::ptrdiff_t>(c + k) * out;
+    }
+    for (int r = 0; r < rows8; r += 8) {
+      __m256d a[4][2];
+      const __m256d b0 = _mm256_loadu_pd(b + r), b1 = _mm256_loadu_pd(b + r + 4);
+      for (int k = 0; k < 4; ++k) {
+        a[k][0] = b0;
+        a[k][1] = b1;
+      }
+      for (int j = 0; j < in; ++j) {
+        const double* col = w + static_cast<std::ptrdiff_t>(j) * out + r;
+        const __m256d w0 = _mm256_loadu_pd(col), w1 = _mm256_loadu_pd(col + 4);
+        for (int k = 0; k < 4; ++k) {
+          const __m256d s = _mm256_set1_pd(xs[k][j]);
+          a[k][0] = _mm256_fmadd_pd(w0, s, a[k][0]);
+          a[k][1] = _mm256_fmadd_pd(w1, s, a[k][1]);
+        }
+      }
+      for (int k = 0; k < 4; ++k) {
+        if (relu) {
+          a[k][0] = _mm256_max_pd(a[k][0], _mm256_setzero_pd());
+          a[k][1] = _mm256_max_pd(a[k][1], _mm256_setzero_pd());
+        }
+        _mm256_storeu_pd(ys[k] + r, a[k][0]);
+        _mm256_storeu_pd(ys[k] + r + 4, a[k][1]);
+      }
+    }
+    int r4 = rows8;
+    if (out - r4 >= 4) {  // one tile of 4 outputs x 4 agents (the last layer's 7 or 9 logits)
+      __m256d a[4];
+      for (int k = 0; k < 4; ++k) a[k] = _mm256_loadu_pd(b + r4);
+      for (int j = 0; j < in; ++j) {
+        const __m256d wv = _mm256_loadu_pd(w + static_cast<std::ptrdiff_t>(j) * out + r4);
+        for (int k = 0; k < 4; ++k) a[k] = _mm256_fmadd_pd(wv, _mm256_set1_pd(xs[k][j]), a[k]);
+      }
+      for (int k = 0; k < 4; ++k) {
+        if (relu) a[k] = _mm256_max_pd(a[k], _mm256_setzero_pd());
+        _mm256_storeu_pd(ys[k] + r4, a[k]);
+      }
+      r4 += 4;
+    }
+    for (int r = r4; r < out; ++r) {
+      for (int k = 0; k < 4; ++k) {
+        double acc = b[r];
+        for (int j = 0; j < in; ++j) acc = std::fma(w[static_cast<std::ptrdiff_t>(j) * out + r], xs[k][j], acc);
+        ys[k][r] = relu ? std::max(acc, 0.0) : acc;
+      }
+    }
+  }
+  const int rows = out - out % 16;
   for (; c + 1 < n; c += 2) {
     const double* x0 = x + static_cast<std::ptrdiff_t>(c) * in;
     const double* x1 = x0 + in;

@@ -1,7 +1,7 @@
 #pragma once
 // Inference-only forward pass of a DenseNetwork<double> for the hot paths
 // (one agent, or the agents of one tick). The weights are kept column-major;
-// on CPUs with AVX2 and FMA a register-tiled kernel (16 outputs x 2 agents)
+// on CPUs with AVX2 and FMA a register-tiled kernel (8 outputs x 4 agents)
 // runs, elsewhere a portable loop. Each output sums its terms in input order
 // either way; results equal DenseNetwork::forward up to rounding (FMA and
 // summation order), far inside the 1e-9 the method asks of two implementations.

@@ -1,8 +1,12 @@
 #include "predictor/staged_folder.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 #include "predictor/errors.hpp"
@@ -10,6 +14,42 @@
 namespace trajfuse {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// True while `pid` runs. A zombie (killed, not yet reaped by whoever
+// inherited it: a killed sweep's job is reparented) has stopped writing and
+// counts as gone; so does a pid that no longer exists.
+bool process_exists(pid_t pid) {
+  if (::kill(pid, 0) != 0 && errno == ESRCH) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;  // no /proc: trust kill()
+  // "pid (comm) S ...": the state follows the last ')' (comm may hold spaces and parentheses).
+  const std::size_t close = line.rfind(')');
+  return !(close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z');
+}
+
+// Staging folders `<prefix><pid>` in `parent` whose process is gone: what a
+// killed run (SIGKILL, power loss) of the same output folder left behind.
+// A live process's folder is another run at work and is left alone.
+void remove_dead_staging(const fs::path& parent, const std::string& prefix) {
+  std::error_code ec;
+  for (fs::directory_iterator it(parent.empty() ? fs::path(".") : parent, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::strtol(digits.c_str(), nullptr, 10));
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (process_exists(pid)) continue;  // another run at work
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);
+  }
+}
+
+}  // namespace
 
 StagedFolder::StagedFolder(std::string final_dir) : final_(std::move(final_dir)) {
   std::error_code ec;
@@ -25,7 +65,9 @@ StagedFolder::StagedFolder(std::string final_dir) : final_(std::move(final_dir))
     throw InputError(final_ + ": cannot create the output folder's parent: " + ec.message());
   }
   // A sibling, so the final renames stay on one file system.
-  staging_ = (parent / ("." + final_path.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+  const std::string prefix = "." + final_path.filename().string() + ".tmp-";
+  remove_dead_staging(parent, prefix);
+  staging_ = (parent / (prefix + std::to_string(::getpid()))).string();
   fs::remove_all(staging_, ec);
   if (!fs::create_directory(staging_, ec)) {
     throw InputError(final_ + ": cannot create the staging folder " + staging_ + ": " + ec.message());

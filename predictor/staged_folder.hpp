@@ -11,7 +11,10 @@ namespace trajfuse {
 
 class StagedFolder {
  public:
-  // Creates `<parent>/.<name>.tmp-<pid>` (and the parents of `final_dir`).
+  // Creates `<parent>/.<name>.tmp-<pid>` (and the parents of `final_dir`),
+  // first removing the `.<name>.tmp-<pid>` folders of processes that no
+  // longer exist: a killed run cannot remove its own, and a resumed sweep
+  // would otherwise keep them beside the job's finished folder.
   // Throws InputError when `final_dir` exists and is not a folder.
   explicit StagedFolder(std::string final_dir);
   // Removes the staging folder unless commit() ran.

@@ -82,7 +82,7 @@ TEST(SweepRun, KilledSweepResumesToTheBytesOfAnUninterruptedOne) {
       << resumed.err;
 
   const auto got = tree_files(out), want = tree_files(reference);
-  ASSERT_EQ(got.size(), want.size());
+  for (const auto& [path, bytes] : got) EXPECT_TRUE(want.count(path)) << path << " is left over from the killed sweep";
   for (const auto& [path, bytes] : want) {
     ASSERT_TRUE(got.count(path)) << path << " missing after the resume";
     EXPECT_TRUE(got.at(path) == bytes) << path << " differs from the uninterrupted sweep";
