@@ -223,7 +223,7 @@ FusionModel checkpoint_from_text(const std::string& text, const std::string& nam
 }
 
 void save_checkpoint(const std::string& path, const FusionModel& model) {
-  write_text_file_atomic(path, checkpoint_to_text(model));
+  write_made_text_file_atomic(path, [&] { return checkpoint_to_text(model); });
 }
 
 FusionModel load_checkpoint(const std::string& path) {

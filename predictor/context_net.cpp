@@ -415,7 +415,7 @@ ContextNetModel context_net_from_text(const std::string& text, const std::string
 }
 
 void save_context_net(const std::string& path, const ContextNetModel& model) {
-  write_text_file_atomic(path, context_net_to_text(model));
+  write_made_text_file_atomic(path, [&] { return context_net_to_text(model); });
 }
 
 ContextNetModel load_context_net(const std::string& path) { return context_net_from_text(read_text_file(path), path); }

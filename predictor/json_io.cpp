@@ -36,6 +36,18 @@ std::string format_double(double value) {
 
 namespace {
 
+// Where in the document a non-finite number sits ("network.layers[0].bias[3]"),
+// built only on the way out of a failed dump, so that the common path pays
+// nothing for it.
+struct NonFiniteAt {
+  std::string path;
+};
+
+std::string join_path(const std::string& head, const std::string& rest) {
+  if (rest.empty()) return head;
+  return rest.front() == '[' ? head + rest : head + "." + rest;
+}
+
 template <class Json>
 void dump_into(const Json& v, std::string& out) {
   switch (v.type()) {
@@ -47,43 +59,57 @@ void dump_into(const Json& v, std::string& out) {
         first = false;
         out += Json(it.key()).dump();
         out.push_back(':');
-        dump_into(it.value(), out);
+        try {
+          dump_into(it.value(), out);
+        } catch (const NonFiniteAt& e) {
+          throw NonFiniteAt{join_path(it.key(), e.path)};
+        }
       }
       out.push_back('}');
       break;
     }
     case nlohmann::json::value_t::array: {
       out.push_back('[');
-      bool first = true;
+      std::size_t i = 0;
       for (const auto& e : v) {
-        if (!first) out.push_back(',');
-        first = false;
-        dump_into(e, out);
+        if (i > 0) out.push_back(',');
+        try {
+          dump_into(e, out);
+        } catch (const NonFiniteAt& inner) {
+          throw NonFiniteAt{join_path("[" + std::to_string(i) + "]", inner.path)};
+        }
+        ++i;
       }
       out.push_back(']');
       break;
     }
-    case nlohmann::json::value_t::number_float:
-      append_double(out, v.template get<double>());
+    case nlohmann::json::value_t::number_float: {
+      const double x = v.template get<double>();
+      if (!std::isfinite(x)) throw NonFiniteAt{};
+      append_double(out, x);
       break;
+    }
     default:
       out += v.dump();
   }
 }
 
+template <class Json>
+std::string dump_checked(const Json& value) {
+  std::string out;
+  try {
+    dump_into(value, out);
+  } catch (const NonFiniteAt& e) {
+    throw InputError("cannot write a non-finite number to JSON (at '" + (e.path.empty() ? "." : e.path) + "')");
+  }
+  return out;
+}
+
 }  // namespace
 
-std::string dump_json(const nlohmann::json& value) {
-  std::string out;
-  dump_into(value, out);
-  return out;
-}
+std::string dump_json(const nlohmann::json& value) { return dump_checked(value); }
 
-std::string dump_json(const nlohmann::ordered_json& value) {
-  std::string out;
-  dump_into(value, out);
-  return out;
-}
+std::string dump_json(const nlohmann::ordered_json& value) { return dump_checked(value); }
 
 namespace {
 // Python's json module writes NaN and Infinity, which JSON does not allow, and

@@ -11,6 +11,8 @@
 #include <ostream>
 #include <string>
 
+#include "predictor/errors.hpp"
+
 namespace trajfuse {
 
 // "%.17g": every double printed so that it parses back to the same bits.
@@ -86,6 +88,22 @@ class AtomicFileWriter {
 // Whole-file helpers built on the two above.
 std::string read_text_file(const std::string& path);
 void write_text_file_atomic(const std::string& path, const std::string& text);
+// The same for a document that can fail to serialise (a model whose training
+// produced a non-finite number): an InputError while making the text is
+// prefixed with `path`, and nothing is written.
+template <class MakeText>
+void write_made_text_file_atomic(const std::string& path, MakeText make_text);
 nlohmann::json read_json_file(const std::string& path);
+
+template <class MakeText>
+void write_made_text_file_atomic(const std::string& path, MakeText make_text) {
+  std::string text;
+  try {
+    text = make_text();
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  write_text_file_atomic(path, text);
+}
 
 }  // namespace trajfuse

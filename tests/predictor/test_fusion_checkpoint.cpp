@@ -1,11 +1,15 @@
 // Checkpoints: exact round trip, and every kind of damage is an InputError.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <string>
 
 #include "predictor/checkpoint.hpp"
 #include "predictor/errors.hpp"
 #include "tests/predictor/test_fusion_fixture.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace trajfuse {
 namespace {
@@ -84,6 +88,32 @@ TEST(Checkpoint, UnknownFormatVersionIsAnError) {
   // Format 2 is the extended variant (docs/checkpoint.md); 9 is unknown.
   const std::string text = edit_and_resign(checkpoint_to_text(model()), "\"format\"", "/1\"", "/9\"");
   EXPECT_NE(error_of(text).find("this build reads 'trajfuse.fusion-checkpoint/1'"), std::string::npos);
+}
+
+// A model that cannot be written (training left a non-finite number in it)
+// is an error naming the file and the number's place, and writes nothing.
+TEST(Checkpoint, ANonFiniteNumberIsNamedWithTheFileAndItsPlaceAndNothingIsWritten) {
+  FusionModel m = test::small_trained_model();
+  m.stats.mean[3] = std::nan("");
+  m.network.layer(1).bias[2] = std::numeric_limits<double>::infinity();
+  test::TempDir dir;
+  const std::string path = dir.file("m.json");
+  try {
+    save_checkpoint(path, m);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": cannot write a non-finite number to JSON (at 'features.mean[3]')");
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  m.stats.mean[3] = 0.0;
+  try {
+    save_checkpoint(path, m);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(at 'network.layers[1].bias[2]')"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(Checkpoint, LayerShapeDisagreeingWithTheConfigIsAnError) {
