@@ -196,11 +196,11 @@ void to_local(const FrameTransform& frame, const Trajectory& world, int horizon,
 
 void FeatureBuilder::build(HistoryView history, const Trajectory& baseline, FusionInputs& in,
                            std::span<double> features, const AgentContext* context) const {
-  prepare(history, in);
+  prepare(history, in, context);
   assemble(history, baseline, in, features, context);
 }
 
-void FeatureBuilder::prepare(HistoryView history, FusionInputs& in) const {
+void FeatureBuilder::prepare(HistoryView history, FusionInputs& in, const AgentContext* context) const {
   validate_history(history, generator_.config().history);
   generator_.generate(history, in.ekf);
   // Section 6: origin q_now, +x along x_hat.theta.
@@ -208,9 +208,21 @@ void FeatureBuilder::prepare(HistoryView history, FusionInputs& in) const {
   const int horizon = layout_.horizon;
   for (int k = 0; k < kNumModes; ++k) in.world[k + 1] = in.ekf.candidates[k];
   for (int k = 1; k < kNumFusionCandidates; ++k) to_local(in.frame, in.world[k], horizon, in.local[k]);
+  if (follow_) {
+    // C_{M+1}: behind the leader the IDM's speed; no leader: the CV candidate.
+    const int k = kNumFusionCandidates;
+    const LeaderMatch m = find_leader(follow_search_, history.back(), in.ekf.state[UnicycleModel::THETA], context);
+    if (m.nb) {
+      follow_candidate(follow_config_, in.ekf.state, FollowLeader{m.gap, m.along}, generator_.config().dt, horizon,
+                       in.world[k]);
+    } else {
+      in.world[k] = in.world[1];
+    }
+    to_local(in.frame, in.world[k], horizon, in.local[k]);
+  }
   if (sharp_turns_) {
     // After the follow candidate when there is one. They need no C_0 and no
-    // context, so K baseline modes share them.
+    // context.
     const int first = kNumFusionCandidates + (follow_ ? 1 : 0);
     const SharpTurnConfig& c = sharp_turns_config_;
     const double omega_rep = in.ekf.omega_rep;
@@ -242,18 +254,6 @@ void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, F
   if (map_) {
     map_features(map_config_, history.back(), in.ekf.state[UnicycleModel::THETA], context,
                  features.subspan(offset, kMapContextSize));
-  }
-  if (follow_) {
-    // C_{M+1}: behind the leader the IDM's speed; no leader: the CV candidate.
-    const int k = kNumFusionCandidates;
-    const LeaderMatch m = find_leader(follow_search_, history.back(), in.ekf.state[UnicycleModel::THETA], context);
-    if (m.nb) {
-      follow_candidate(follow_config_, in.ekf.state, FollowLeader{m.gap, m.along}, generator_.config().dt, horizon,
-                       in.world[k]);
-    } else {
-      in.world[k] = in.world[1];
-    }
-    to_local(in.frame, in.world[k], horizon, in.local[k]);
   }
   // C - C_0 of every extra candidate ends phi.
   const double* c0 = in.local[0].data();

@@ -204,12 +204,14 @@ class FeatureBuilder {
   void build(HistoryView history, const Trajectory& baseline, FusionInputs& inputs,
              std::span<double> features, const AgentContext* context = nullptr) const;
   // build() in two halves, so that K baseline modes of one agent share one
-  // EKF run (K-mode fusion, docs/fusion.md): prepare() validates the history
-  // and fills everything but C_0 (EKF, frame, C_1..C_M, the sharp turns);
-  // assemble() puts `baseline` in as C_0, adds the follow candidate (its
-  // leader comes with the context) and writes phi. build() = prepare() + assemble(),
-  // the same arithmetic, so the numbers are identical.
-  void prepare(HistoryView history, FusionInputs& inputs) const;
+  // EKF run and one set of extra candidates (K-mode fusion, docs/fusion.md):
+  // prepare() validates the history and fills everything but C_0 (EKF,
+  // frame, C_1..C_M, the follow candidate, whose leader comes with
+  // `context`, and the sharp turns); assemble() puts `baseline` in as C_0 and
+  // writes phi, with the context blocks from the same `context`.
+  // build() = prepare() + assemble(), the same arithmetic, so the numbers
+  // are identical.
+  void prepare(HistoryView history, FusionInputs& inputs, const AgentContext* context = nullptr) const;
   void assemble(HistoryView history, const Trajectory& baseline, FusionInputs& inputs,
                 std::span<double> features, const AgentContext* context = nullptr) const;
 

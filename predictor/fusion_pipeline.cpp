@@ -79,7 +79,7 @@ void FusionPipeline::fuse_modes(HistoryView history, std::span<const Trajectory>
   if (modes.size() != out.size()) throw InputError("fuse_modes: modes and outputs differ in count");
   const auto length = static_cast<std::size_t>(features_.rows());
   std::span<double> phi(features_.data(), length);
-  builder_.prepare(history, inputs_);
+  builder_.prepare(history, inputs_, context);
   const bool gate = gated(history);
   for (std::size_t k = 0; k < modes.size(); ++k) {
     builder_.assemble(history, modes[k], inputs_, phi, context);  // only C_0 changes between modes
@@ -116,6 +116,7 @@ void FusionPipeline::run_columns(std::span<const HistoryView> histories, AgentOf
   }
   const auto length = static_cast<std::size_t>(batch_features_.rows());
   const std::size_t total = baselines.size();
+  const auto context_of = [&](std::size_t a) { return contexts.empty() ? nullptr : &contexts[a]; };
   for (std::size_t begin = 0; begin < total; begin += kBatchBlock) {
     const auto n = static_cast<Eigen::Index>(std::min<std::size_t>(kBatchBlock, total - begin));
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -127,13 +128,12 @@ void FusionPipeline::run_columns(std::span<const HistoryView> histories, AgentOf
         batch_inputs_[j] = batch_inputs_[j - 1];
       } else if (time_candidates_) {
         const auto t0 = std::chrono::steady_clock::now();
-        builder_.prepare(histories[a], batch_inputs_[j]);
+        builder_.prepare(histories[a], batch_inputs_[j], context_of(a));
         candidate_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       } else {
-        builder_.prepare(histories[a], batch_inputs_[j]);
+        builder_.prepare(histories[a], batch_inputs_[j], context_of(a));
       }
-      builder_.assemble(histories[a], *baselines[col], batch_inputs_[j], phi,
-                        contexts.empty() ? nullptr : &contexts[a]);
+      builder_.assemble(histories[a], *baselines[col], batch_inputs_[j], phi, context_of(a));
       model_.stats.standardize(phi);
     }
     if (n < kBatchBlock) batch_features_.rightCols(kBatchBlock - n).setZero();  // unused columns stay finite

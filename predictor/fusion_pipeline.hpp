@@ -60,7 +60,8 @@ class FusionPipeline {
                   const AgentContext* context = nullptr);
 
   // When on, fuse_batch and fuse_modes_batch add up the seconds spent making
-  // the EKF candidates (FeatureBuilder::prepare), so that a caller can tell
+  // the candidates (FeatureBuilder::prepare: the EKF ones and the extended
+  // variant's extra ones), so that a caller can tell
   // candidates from the network (trajfuse live's timing.json).
   void time_candidates(bool on) { time_candidates_ = on; }
   double candidate_seconds() const { return candidate_seconds_; }
