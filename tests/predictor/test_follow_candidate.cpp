@@ -78,11 +78,6 @@ TEST(FollowCandidate, LeaderPullingAwayLetsAStandingCarStart) {
 }
 
 // Own car along +x at 10 m/s (history every 5 m), now at (35, 0).
-std::vector<Point2> follow_cruising() {
-  std::vector<Point2> h;
-  for (int i = 0; i < 8; ++i) h.emplace_back(5.0 * i, 0.0);
-  return h;
-}
 
 Neighbor follow_car(double x, double speed) {
   Neighbor n;
@@ -102,7 +97,7 @@ TEST(FollowFeatures, CandidateEndsPhiAndIsTheCvCandidateWithoutALeader) {
   EXPECT_EQ(b.layout().candidates(), 7);
   EXPECT_EQ(b.layout().extra_offset(0), 99 + kLeaderContextSize + kMapContextSize);
   EXPECT_EQ(b.layout().length(), 110 + 12);
-  const auto h = follow_cruising();
+  const auto h = test::cruising_history();
   Trajectory c0(6, 2);
   for (int t = 0; t < 6; ++t) c0.row(t) << 35.0 + 5.0 * (t + 1), 0.3;
   std::vector<double> phi(static_cast<std::size_t>(b.layout().length()));
@@ -192,7 +187,7 @@ TEST(FollowCheckpoint, FormatTwoFilesAreUnchangedWhenTheFollowKeyIsOff) {
 
 TEST(FollowPipeline, SevenWeightsSumToOneAndTheFusedPathIsTheirCombination) {
   FusionPipeline pipeline(small_follow_model());
-  const auto h = follow_cruising();
+  const auto h = test::cruising_history();
   Trajectory c0(6, 2);
   for (int t = 0; t < 6; ++t) c0.row(t) << 35.0 + 5.0 * (t + 1), 0.3;
   const std::vector<Neighbor> nbs = {follow_car(60.0, 0.0)};

@@ -33,6 +33,14 @@ inline FusionModel small_trained_model(FeatureFrame frame = FeatureFrame::kHeadi
   return m;
 }
 
+// Own car along +x at 10 m/s (5 m per 0.5 s step), now at (35, 0): omega_rep
+// and a_rep are 0, so the candidates' floors decide.
+inline std::vector<Point2> cruising_history() {
+  std::vector<Point2> h;
+  for (int i = 0; i < 8; ++i) h.emplace_back(5.0 * i, 0.0);
+  return h;
+}
+
 // A small model of any fusion config (extended variants included), trained
 // on `train_n` synthetic agents of seed `train_seed` and held out on
 // `heldout_n` of `heldout_seed`, with the config's own feature builder.

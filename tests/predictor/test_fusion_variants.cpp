@@ -18,12 +18,8 @@
 namespace trajfuse {
 namespace {
 
-// Own car along +x at 10 m/s, now at (35, 0), length 4.
-std::vector<Point2> cruising() {
-  std::vector<Point2> h;
-  for (int i = 0; i < 8; ++i) h.emplace_back(5.0 * i, 0.0);
-  return h;
-}
+// Own car: test::cruising_history(), length 4.
+std::vector<Point2> cruising() { return test::cruising_history(); }
 
 Neighbor car(std::vector<Point2> history, double heading, double speed, double length) {
   Neighbor n;

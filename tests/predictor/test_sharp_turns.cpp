@@ -17,11 +17,14 @@
 namespace trajfuse {
 namespace {
 
-// Straight along +x at 10 m/s: omega_rep 0, so the floors decide.
-std::vector<Point2> straight_history() {
-  std::vector<Point2> h;
-  for (int i = 0; i < 8; ++i) h.emplace_back(5.0 * i, 0.0);
-  return h;
+// build() of the straight cruising history with a C_0 `lateral` m to the left.
+FusionInputs build_cruising(const FeatureBuilder& b, double lateral, std::vector<double>& phi) {
+  Trajectory c0(6, 2);
+  for (int t = 0; t < 6; ++t) c0.row(t) << 35.0 + 5.0 * (t + 1), lateral;
+  phi.assign(static_cast<std::size_t>(b.layout().length()), 0.0);
+  FusionInputs in;
+  b.build(test::cruising_history(), c0, in, phi, nullptr);
+  return in;
 }
 
 FusionConfig sharp_config(bool follow) {
@@ -62,12 +65,8 @@ TEST(SharpTurns, FollowTheCircleOfTheirYawRateAndEndPhiAfterTheFollowCandidate) 
   EXPECT_EQ(b.layout().extra_offset(1), 122);
   EXPECT_EQ(b.layout().extra_offset(2), 134);
   EXPECT_EQ(b.layout().length(), 146);
-  const auto h = straight_history();
-  Trajectory c0(6, 2);
-  for (int t = 0; t < 6; ++t) c0.row(t) << 35.0 + 5.0 * (t + 1), 0.2;
-  std::vector<double> phi(static_cast<std::size_t>(b.layout().length()));
-  FusionInputs in;
-  b.build(h, c0, in, phi, nullptr);
+  std::vector<double> phi;
+  const FusionInputs in = build_cruising(b, 0.2, phi);
   ASSERT_NEAR(in.ekf.omega_rep, 0.0, 1e-12);
   ASSERT_GT(in.ekf.state[UnicycleModel::V], 5.0);
   EXPECT_TRUE(in.world[6] == in.world[1]);  // the follow candidate, no leader: CV
@@ -88,12 +87,8 @@ TEST(SharpTurns, WithoutTheFollowCandidateTheyComeRightAfterTheEkfModes) {
   const FeatureBuilder b = make_feature_builder(p, sharp_config(false));
   EXPECT_EQ(b.layout().candidates(), 8);
   EXPECT_EQ(b.layout().length(), 134);
-  const auto h = straight_history();
-  Trajectory c0(6, 2);
-  for (int t = 0; t < 6; ++t) c0.row(t) << 35.0 + 5.0 * (t + 1), 0.0;
-  std::vector<double> phi(static_cast<std::size_t>(b.layout().length()));
-  FusionInputs in;
-  b.build(h, c0, in, phi, nullptr);
+  std::vector<double> phi;
+  const FusionInputs in = build_cruising(b, 0.0, phi);
   expect_on_circle(in.world[6], in.ekf.state, 0.4, p.dt);
   expect_on_circle(in.world[7], in.ekf.state, -0.4, p.dt);
 }
