@@ -69,12 +69,23 @@ class Stopwatch {
 
 // `--model M`: the fusion model runs in process on (samples, baseline), giving
 // the records `trajfuse fuse` would have written.
-FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline, const std::string& model_path,
-                         ModePolicy* policy, PredictorConfig& predictor) {
+FusedSet fuse_in_process(const SampleSet& samples, const std::string& samples_path, const PredictionSet& baseline,
+                         const std::string& model_path, ModePolicy* policy, PredictorConfig& predictor) {
   FusionPipeline pipeline(load_checkpoint(model_path));
   predictor = pipeline.model().predictor;
+  // The samples again in full, for what the extended variant reads beyond the
+  // history (neighbours, map): `fuse` gives it the same.
+  const std::vector<Sample> full =
+      read_samples(samples_path, sample_shape(predictor.history, predictor.horizon, predictor.dt));
+  if (full.size() != samples.records.size()) {
+    throw InputError(samples_path + ": read " + std::to_string(full.size()) + " samples for fusion, " +
+                     std::to_string(samples.records.size()) + " for evaluation");
+  }
   std::unordered_map<std::string, const Prediction*> by_id;
   for (const auto& p : baseline.records) by_id.emplace(p.id, &p);
+  // As `fuse` writes them: named when the count alone does not tell.
+  const std::vector<std::string> names =
+      pipeline.model().fusion.baseline_modes() ? candidate_names(pipeline.model().fusion) : std::vector<std::string>{};
   FusedSet out;
   out.file.role = "fused";
   out.file.path = model_path;
@@ -88,19 +99,21 @@ FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline
     if (it == by_id.end()) throw InputError(baseline.file.path + ": no baseline prediction for sample '" + s.id + "'");
     const Prediction& p = *it->second;
     const Trajectory& c0 = p.most_probable();
+    if (full[i].id != s.id) throw InputError(samples.file.where(i) + ": read as '" + full[i].id + "' for fusion");
+    const AgentContext context = agent_context(full[i], &p);
     FusedRecord r;
     try {
       if (policy != nullptr) {
         // K-mode fusion as `fuse --all-modes --mode-policy`: the baseline's probabilities.
         modes.resize(p.modes.size());
-        pipeline.fuse_modes(s.history, p.modes, modes);
+        pipeline.fuse_modes(s.history, p.modes, modes, &context);
         result = modes[p.most_probable_index()];
         std::vector<Trajectory> each;
         for (const auto& m : modes) each.push_back(m.fused);
         r.modes = apply_mode_policy(*policy, p.modes, each, p.most_probable_index());
         r.probs = p.probs;
       } else {
-        pipeline.fuse(s.history, c0, result);
+        pipeline.fuse(s.history, c0, result, &context);
       }
     } catch (const InputError& e) {
       throw InputError(samples.file.where(i) + ": " + e.what());
@@ -108,6 +121,7 @@ FusedSet fuse_in_process(const SampleSet& samples, const PredictionSet& baseline
     r.id = s.id;
     std::copy(result.weights.begin(), result.weights.end(), r.weights.begin());
     r.weight_count = result.count;
+    r.candidates = names;
     r.fused = result.fused;
     r.baseline = c0;
     out.records.push_back(std::move(r));
@@ -156,7 +170,7 @@ int run_evaluate(const EvaluateOptions& opt) {
       fused = read_fused_set(opt.fused);
     } else {
       if (!opt.predictor_config.empty()) throw InputError("--model carries its own predictor config; drop --predictor-config");
-      fused = fuse_in_process(samples, baseline, opt.model, opt.all_modes ? &policy : nullptr, predictor);
+      fused = fuse_in_process(samples, opt.samples, baseline, opt.model, opt.all_modes ? &policy : nullptr, predictor);
     }
     resolved["predictor"] = predictor_config_to_json(predictor);
     timing["read_s"] = clock.lap();

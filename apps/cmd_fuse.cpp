@@ -56,7 +56,7 @@ FuseOutput fuse_samples(FusionPipeline& pipeline, const std::vector<Sample>& sam
   contexts.reserve(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) {
     histories.emplace_back(samples[i].history);
-    contexts.push_back(agent_context(samples[i]));
+    contexts.push_back(agent_context(samples[i], predictions[i]));
     baselines.push_back(&predictions[i]->most_probable());
   }
   FuseOutput out;
@@ -114,6 +114,10 @@ int run_fuse(const FuseOptions& opt) {
   const std::vector<const Prediction*> matched = match_predictions(samples, opt.samples, predictions, opt.baseline);
   const FuseOutput fused = fuse_samples(pipeline, samples, matched, opt.all_modes, opt.samples);
 
+  // A model with the baseline's modes names its weights: their count alone
+  // no longer tells which candidates they belong to (evaluate's columns).
+  const std::vector<std::string> names =
+      pipeline.model().fusion.baseline_modes() ? candidate_names(pipeline.model().fusion) : std::vector<std::string>{};
   AtomicFileWriter writer(opt.out);
   const int horizon = pipeline.feature_builder().layout().horizon;
   double base_sum = 0.0, fused_sum = 0.0;
@@ -125,6 +129,7 @@ int run_fuse(const FuseOptions& opt) {
     j["id"] = samples[i].id;
     const auto w = r.used_weights();
     j["weights"] = std::vector<double>(w.begin(), w.end());
+    if (!names.empty()) j["candidates"] = names;
     j["fused"] = trajectory_to_json(r.fused);
     j["baseline"] = trajectory_to_json(c0);
     if (opt.all_modes) {

@@ -69,18 +69,23 @@ int run_train_fusion(const TrainFusionOptions& opt) {
     baselines_read.wait();
     throw;
   }
-  const std::vector<Sample> heldout = heldout_read.get();
+  std::vector<Sample> heldout = heldout_read.get();
   const std::vector<Prediction> baselines = baselines_read.get();
   check_disjoint(train, opt.train, heldout, opt.heldout);
+  const std::size_t train_read = train.size(), heldout_read_count = heldout.size();
+  const std::size_t heldout_fit = move_heldout_share(config.heldout_fit(), heldout, train, opt.heldout);
   const FeatureBuilder builder = make_feature_builder(predictor, config);
-  const auto train_baselines = match_baselines(train, opt.train, baselines, opt.baseline);
-  const auto heldout_baselines = match_baselines(heldout, opt.heldout, baselines, opt.baseline);
+  // The whole predictions: the extended variant may fuse the baseline's other modes too.
+  const auto train_predictions = match_predictions(train, opt.train, baselines, opt.baseline);
+  const auto heldout_predictions = match_predictions(heldout, opt.heldout, baselines, opt.baseline);
+  const auto train_baselines = most_probable_modes(train_predictions);
+  const auto heldout_baselines = most_probable_modes(heldout_predictions);
   auto heldout_build = std::async(std::launch::async, [&] {
-    return build_fusion_dataset(builder, heldout, heldout_baselines, config, opt.heldout);
+    return build_fusion_dataset(builder, heldout, heldout_baselines, config, opt.heldout, &heldout_predictions);
   });
   FusionDataset train_set;
   try {
-    train_set = build_fusion_dataset(builder, train, train_baselines, config, opt.train);
+    train_set = build_fusion_dataset(builder, train, train_baselines, config, opt.train, &train_predictions);
   } catch (...) {
     heldout_build.wait();
     throw;
@@ -90,8 +95,10 @@ int run_train_fusion(const TrainFusionOptions& opt) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   if (!opt.quiet) {
-    std::printf("train-fusion: %d training, %d held-out samples, %d features, network %d",
-                train_set.size(), heldout_set.size(), builder.layout().length(), builder.layout().length());
+    std::printf("train-fusion: %d training", train_set.size());
+    if (heldout_fit > 0) std::printf(" (%zu of them held out, extended.heldout_fit)", heldout_fit);
+    std::printf(", %d held-out samples, %d features, network %d", heldout_set.size(), builder.layout().length(),
+                builder.layout().length());
     for (int h : config.hidden) std::printf(" -> %d", h);
     std::printf(" -> %d, %d epochs, batch %d, %d thread(s)\n", builder.layout().candidates(), config.epochs,
                 config.batch_size, config.threads);
@@ -109,8 +116,10 @@ int run_train_fusion(const TrainFusionOptions& opt) {
   });
 
   nlohmann::ordered_json inputs;
-  inputs["train"] = file_record(opt.train, "samples", train.size());
-  inputs["heldout"] = file_record(opt.heldout, "samples", heldout.size());
+  inputs["train"] = file_record(opt.train, "samples", train_read);
+  inputs["heldout"] = file_record(opt.heldout, "samples", heldout_read_count);
+  // Written only when some moved: checkpoints without it are what they were.
+  if (heldout_fit > 0) inputs["heldout"]["fitted_samples"] = heldout_fit;
   inputs["baseline"] = file_record(opt.baseline, "predictions", baselines.size());
   model.provenance = fusion_provenance(predictor, config, inputs);
   save_checkpoint(opt.out, model);
@@ -143,7 +152,7 @@ void add_train_fusion_command(CLI::App& app, CommandSet& commands) {
   auto opt = std::make_shared<TrainFusionOptions>();
   CLI::App* sub = app.add_subcommand("train-fusion", "samples + baseline predictions -> fusion checkpoint");
   sub->add_option("--train", opt->train, "training samples JSONL")->required();
-  sub->add_option("--heldout", opt->heldout, "held-out samples JSONL (checkpoint selection)")->required();
+  sub->add_option("--heldout", opt->heldout, "held-out samples JSONL (checkpoint selection; extended.heldout_fit trains on part of it too)")->required();
   sub->add_option("--baseline", opt->baseline,
                   "baseline predictions JSONL covering every training and held-out sample")
       ->required();

@@ -100,11 +100,13 @@ BENCHMARK(BM_FuseBatch)->Arg(32)->Arg(256);
 // and one leader 20 m ahead of every agent, so the leader search runs.
 // follow: with the follow candidate (a seventh output, the IDM rollout);
 // sharp: with the two sharp-turn candidates after it (two more rollouts).
-FusionModel extended_inference_model(bool follow, bool sharp = false) {
+// modes: with four of the baseline's other modes (thirteen outputs, 199 inputs).
+FusionModel extended_inference_model(bool follow, bool sharp = false, bool modes = false) {
   FusionModel model;
   model.fusion.variant = FusionVariant::kExtended;
   model.fusion.extended.follow.enabled = follow;
   model.fusion.extended.sharp_turns.enabled = sharp;
+  model.fusion.extended.baseline_modes.enabled = modes;
   const TrainingData& data = training_data();
   model.stats = FeatureStats::compute(data.train.features, model.fusion.std_floor);
   const int length = model.layout().length();
@@ -128,10 +130,20 @@ std::vector<Neighbor> leader_ahead(const Sample& s) {
 }
 
 // Arg: agents per call.
-void fuse_batch_extended(benchmark::State& state, bool follow, bool sharp = false) {
+void fuse_batch_extended(benchmark::State& state, bool follow, bool sharp = false, bool modes = false) {
   const auto n = static_cast<std::size_t>(state.range(0));
   test::SyntheticSet set = test::make_synthetic_set("bench", static_cast<int>(n), 3);
-  FusionPipeline pipeline(extended_inference_model(follow, sharp));
+  FusionPipeline pipeline(extended_inference_model(follow, sharp, modes));
+  // Five modes per agent, as context_net gives: the synthetic two and three
+  // shifted sideways, the most probable first.
+  for (auto& p : set.baselines) {
+    for (int k = 1; k <= 3; ++k) {
+      Trajectory m = p.modes[0];
+      m.col(1).array() += 0.5 * k;
+      p.modes.push_back(m);
+    }
+    p.probs = {0.4, 0.25, 0.15, 0.12, 0.08};
+  }
   std::vector<HistoryView> histories;
   std::vector<const Trajectory*> baselines;
   std::vector<std::vector<Neighbor>> neighbours;
@@ -140,7 +152,7 @@ void fuse_batch_extended(benchmark::State& state, bool follow, bool sharp = fals
   for (std::size_t i = 0; i < n; ++i) {
     histories.emplace_back(set.samples[i].history);
     baselines.push_back(&set.baselines[i].most_probable());
-    contexts.push_back(AgentContext{4.5, neighbours[i], {}});
+    contexts.push_back(AgentContext{4.5, neighbours[i], {}, set.baselines[i].modes, set.baselines[i].probs});
   }
   std::vector<FusionResult> out(n);
   for (auto _ : state) {
@@ -158,6 +170,10 @@ BENCHMARK(BM_FuseBatchFollow)->Arg(32)->Arg(256);
 // And with the sharp turns (nine outputs, 146 inputs).
 void BM_FuseBatchFollowSharp(benchmark::State& state) { fuse_batch_extended(state, true, true); }
 BENCHMARK(BM_FuseBatchFollowSharp)->Arg(32)->Arg(256);
+// And with four of the baseline's five modes (configs/fusion.yaml's default:
+// thirteen outputs, 199 inputs).
+void BM_FuseBatchFollowSharpModes(benchmark::State& state) { fuse_batch_extended(state, true, true, true); }
+BENCHMARK(BM_FuseBatchFollowSharpModes)->Arg(32)->Arg(256);
 
 // Training of the extended variant at the paper's scale (leader block of
 // zeros-or-values from the synthetic set, no regime balance). Arg: epochs.

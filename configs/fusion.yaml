@@ -37,9 +37,15 @@ extended:
     enabled: true      # (docs/fusion.md "The sharp-turn candidates"; checkpoint format 4)
     yaw_rate: 0.35     # rad/s, floor of |omega| (the paper's Left/Right: 0.18)
     accel: 0.0         # m/s^2 through the turn
-  objective:           # the extended variant's own guard weight (training only; absent:
-    l_guard: 0.25      # objective.l_guard below, which stays the paper's)
-  regime_balance: 0.25 # sample weights (N / (R n_r))^balance by regime; 0: none
+  baseline_modes:      # the baseline's other modes as candidates, most probable first (docs/fusion.md
+    enabled: true      # "The baseline's other modes"; checkpoint format 5)
+    count: 4           # modes besides C_0, 1 to 7 (context_net gives 5 in all)
+  objective:           # the extended variant's own objective terms (training only; absent:
+    l_guard: 0.25      # objective's below, which stay the paper's)
+    smooth_l1_beta: 0.1  # m: nearly L1, as the reported ADE (the paper's 1 m squares most errors)
+  regime_balance: 0.0  # sample weights (N / (R n_r))^balance by regime; 0: none
+  heldout_fit: 0.75    # share of the held-out agents that trains too; the rest chooses the
+                       # checkpoint (docs/fusion.md "Learning where the baseline did not learn")
 features:
   frame: heading       # heading: origin q_now, +x along the EKF heading; translate: world axes
   std_floor: 1.0e-6    # floor on each feature's training standard deviation

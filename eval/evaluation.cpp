@@ -301,12 +301,27 @@ Evaluation evaluate_fusion(const SampleSet& samples, const PredictionSet& baseli
                        std::to_string(fused.records[0].weight_count) + " (one model per file)");
     }
   }
-  // 7 weights: the follow candidate; 8: the two sharp turns; 9: both.
-  const int extras = fused.records.empty() ? 0 : fused.records[0].weight_count - kNumFusionCandidates;
-  std::vector<std::size_t> w_extra;
-  for (const std::string& name : extra_candidate_names(extras % 2 == 1, extras >= 2)) {
-    w_extra.push_back(t.add_column("w_" + name));
+  // Records that name their candidates (a model with the baseline's modes)
+  // give the columns their names; otherwise the count does: 7 weights the
+  // follow candidate, 8 the two sharp turns, 9 both.
+  for (std::size_t i = 1; i < fused.records.size(); ++i) {
+    if (fused.records[i].candidates != fused.records[0].candidates) {
+      throw InputError(fused.file.where(i) + ": field 'candidates' differs from the first record's (one model per file)");
+    }
   }
+  const int extras = fused.records.empty() ? 0 : fused.records[0].weight_count - kNumFusionCandidates;
+  std::vector<std::string> extra_names;
+  if (!fused.records.empty() && !fused.records[0].candidates.empty()) {
+    const auto& names = fused.records[0].candidates;
+    extra_names.assign(names.begin() + kNumFusionCandidates, names.end());
+  } else if (extras > 3) {
+    throw InputError(fused.file.where(0) + ": " + std::to_string(fused.records[0].weight_count) +
+                     " weights need the field 'candidates' to name them");
+  } else {
+    extra_names = extra_candidate_names(extras % 2 == 1, extras >= 2);
+  }
+  std::vector<std::size_t> w_extra;
+  for (const std::string& name : extra_names) w_extra.push_back(t.add_column("w_" + name));
   std::array<std::size_t, kNumModes> pi{};
   for (int m = 0; m < kNumModes; ++m) pi[m] = t.add_column("pi_" + std::string(kModeNames[m]));
   const std::size_t ekf_beats = t.add_column("ekf_beats_baseline");

@@ -301,12 +301,16 @@ FusedRecord parse_fused_record(std::string_view line) {
       c.numbers("weights", weights);
       if (weights.size() < kNumFusionCandidates || weights.size() > kMaxFusionCandidates) {
         c.fail("field 'weights' must hold 6 numbers (C_0..C_5), 7 (and the follow candidate), 8 (and the two "
-               "sharp turns) or 9 (follow and sharp turns)");
+               "sharp turns), 9 (follow and sharp turns) or up to " + std::to_string(kMaxFusionCandidates) +
+               " (and the baseline's other modes)");
       }
       r.weights.fill(0.0);
       for (std::size_t k = 0; k < weights.size(); ++k) r.weights[k] = weights[k];
       r.weight_count = static_cast<int>(weights.size());
       has_weights = true;
+    } else if (key == "candidates") {
+      c.begin_array();
+      while (c.next_element()) r.candidates.push_back(c.string_value("candidates"));
     } else if (key == "fused") {
       c.trajectory("fused", r.fused);
       has_fused = true;
@@ -328,6 +332,10 @@ FusedRecord parse_fused_record(std::string_view line) {
   if (!has_weights) missing("weights");
   if (!has_fused) missing("fused");
   if (!has_baseline) missing("baseline");
+  if (!r.candidates.empty() && static_cast<int>(r.candidates.size()) != r.weight_count) {
+    throw InputError("field 'candidates' names " + std::to_string(r.candidates.size()) + " candidates for " +
+                     std::to_string(r.weight_count) + " weights");
+  }
   check_same_length(r.fused, r.baseline, "fields 'fused' and 'baseline' differ in length");
   if (has_probs && !has_modes) throw InputError("field 'probs' without 'modes'");
   if (has_modes) {

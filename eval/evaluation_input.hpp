@@ -38,15 +38,18 @@ struct EvalSample {
 
 // kNumFusionCandidates (C_0 and C_1..C_5) comes from predictor/features.hpp.
 
-// One record of `trajfuse fuse`: {"id", "weights": [6 to 9], "fused": [T][2], "baseline": [T][2]}
+// One record of `trajfuse fuse`: {"id", "weights": [6 to 16], "fused": [T][2], "baseline": [T][2]}
 // (the extended variant's extra candidates after C_0..C_5: 7 the follow
-// candidate, 8 the two sharp turns, 9 both; extra_candidate_names),
+// candidate, 8 the two sharp turns, 9 both, more with the baseline's other
+// modes, whose records also name them in "candidates": [names];
+// extra_candidate_names),
 // with `fuse --all-modes` also "modes": [K][T][2] (every baseline mode fused)
 // and "probs": [K] (the baseline's).
 struct FusedRecord {
   std::string id;
   std::array<double, kMaxFusionCandidates> weights{};  // unused entries 0
   int weight_count = kNumFusionCandidates;
+  std::vector<std::string> candidates;  // "candidates": the weights' names; empty when absent
   Trajectory fused;
   Trajectory baseline;
   std::vector<Trajectory> modes;  // empty: a top-1 record

@@ -21,16 +21,9 @@ namespace {
 
 // A counter-based generator: every random number is a pure function of
 // (key, counter), so noise does not depend on the order tracks are visited.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 // Uniform in the open interval (0, 1).
 double unit_uniform(std::uint64_t key, std::uint64_t counter) {
-  const std::uint64_t bits = splitmix64(key ^ splitmix64(counter)) >> 11;
+  const std::uint64_t bits = mix64(key ^ mix64(counter)) >> 11;
   return (static_cast<double>(bits) + 0.5) * 0x1.0p-53;
 }
 
@@ -377,7 +370,7 @@ std::string sample_id(const std::string& scene, const std::string& agent, std::i
 
 std::vector<Point2> observed_positions(const Track& track, const PerceptionConfig& perception,
                                        std::uint64_t seed) {
-  const std::uint64_t key = splitmix64(seed) ^ fnv1a64(track.scene + '\n' + track.agent);
+  const std::uint64_t key = mix64(seed) ^ fnv1a64(track.scene + '\n' + track.agent);
   std::vector<Point2> out;
   out.reserve(track.points.size());
   for (std::size_t i = 0; i < track.points.size(); ++i) {

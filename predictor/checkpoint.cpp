@@ -14,13 +14,6 @@ namespace {
 using Json = nlohmann::ordered_json;
 using Reader = JsonFieldReader;
 
-std::vector<std::string> candidate_names(const FusionConfig& fusion) {
-  std::vector<std::string> names = {"baseline"};
-  for (auto m : kModeNames) names.emplace_back(m);
-  for (auto& e : extra_candidate_names(fusion.follow_candidate(), fusion.sharp_turns())) names.push_back(e);
-  return names;
-}
-
 nlohmann::ordered_json layout_to_json(const FeatureLayout& l, const FusionConfig& fusion) {
   nlohmann::ordered_json blocks = nlohmann::ordered_json::array();
   auto add = [&](const std::string& name, int offset, int size) {
@@ -39,8 +32,13 @@ nlohmann::ordered_json layout_to_json(const FeatureLayout& l, const FusionConfig
     add("leader_context", offset, kLeaderContextSize);
     offset += kLeaderContextSize;
   }
-  if (fusion.map_context()) add("map_context", offset, kMapContextSize);
-  const auto extras = extra_candidate_names(fusion.follow_candidate(), fusion.sharp_turns());
+  if (fusion.map_context()) {
+    add("map_context", offset, kMapContextSize);
+    offset += kMapContextSize;
+  }
+  const int alternatives = fusion.baseline_alternatives();
+  if (alternatives > 0) add("baseline_mode_probs", offset, 1 + alternatives);
+  const auto extras = extra_candidate_names(fusion.follow_candidate(), fusion.sharp_turns(), alternatives);
   for (std::size_t i = 0; i < extras.size(); ++i) {
     add(extras[i] + "_minus_baseline", l.extra_offset(static_cast<int>(i)), l.trajectory_size());
   }
@@ -74,6 +72,7 @@ std::string checkpoint_to_text(const FusionModel& m) {
   const FeatureLayout layout = m.layout();
   nlohmann::ordered_json j;
   j["format"] = m.fusion.is_paper()            ? kFusionCheckpointFormat
+                : m.fusion.baseline_modes()   ? kFusionCheckpointFormatBaselineModes
                 : m.fusion.sharp_turns()      ? kFusionCheckpointFormatSharpTurns
                 : m.fusion.follow_candidate() ? kFusionCheckpointFormatFollow
                                               : kFusionCheckpointFormatExtended;
@@ -128,7 +127,8 @@ FusionModel checkpoint_from_text(const std::string& text, const std::string& nam
   const Json j = open_sealed(text, name,
                              std::vector<std::string>{kFusionCheckpointFormat, kFusionCheckpointFormatExtended,
                                                       kFusionCheckpointFormatFollow,
-                                                      kFusionCheckpointFormatSharpTurns});
+                                                      kFusionCheckpointFormatSharpTurns,
+                                                      kFusionCheckpointFormatBaselineModes});
   Reader r(name);
   FusionModel m;
   m.provenance = r.object(j, "provenance", "");
@@ -140,23 +140,30 @@ FusionModel checkpoint_from_text(const std::string& text, const std::string& nam
   const std::string format = r.string(j, "format", "");
   const bool follow_format = format == kFusionCheckpointFormatFollow;
   const bool sharp_format = format == kFusionCheckpointFormatSharpTurns;
-  const bool extended_format = follow_format || sharp_format || format == kFusionCheckpointFormatExtended;
+  const bool modes_format = format == kFusionCheckpointFormatBaselineModes;
+  const bool extended_format =
+      follow_format || sharp_format || modes_format || format == kFusionCheckpointFormatExtended;
   if (extended_format != fusion.contains("variant")) {
-    r.fail("config.fusion.variant", extended_format ? "is required in formats 2 to 4" : "is not allowed in format 1");
+    r.fail("config.fusion.variant", extended_format ? "is required in formats 2 to 5" : "is not allowed in format 1");
   }
   m.fusion = fusion_config_from_yaml(fusion.dump(), name + ": config.fusion", FusionVariant::kPaper);
   if (extended_format == m.fusion.is_paper()) {
-    r.fail("config.fusion.variant", "disagrees with the format (1: paper, 2 to 4: extended)");
+    r.fail("config.fusion.variant", "disagrees with the format (1: paper, 2 to 5: extended)");
   }
   // Format 3 is format 2 plus the follow candidate, and only that; format 4
-  // is format 2 plus the sharp turns, with or without the follow candidate.
-  if (sharp_format != m.fusion.sharp_turns()) {
-    r.fail("config.fusion.extended.sharp_turns.enabled",
-           sharp_format ? "must be true in format 4" : "is only allowed in format 4");
+  // is format 2 plus the sharp turns, with or without the follow candidate;
+  // format 5 is format 2 plus the baseline's modes, with or without either.
+  if (modes_format != m.fusion.baseline_modes()) {
+    r.fail("config.fusion.extended.baseline_modes.enabled",
+           modes_format ? "must be true in format 5" : "is only allowed in format 5");
   }
-  if (!sharp_format && follow_format != m.fusion.follow_candidate()) {
+  if (!modes_format && sharp_format != m.fusion.sharp_turns()) {
+    r.fail("config.fusion.extended.sharp_turns.enabled",
+           sharp_format ? "must be true in format 4" : "is only allowed in formats 4 and 5");
+  }
+  if (!modes_format && !sharp_format && follow_format != m.fusion.follow_candidate()) {
     r.fail("config.fusion.extended.follow.enabled",
-           follow_format ? "must be true in format 3" : "is only allowed in formats 3 and 4");
+           follow_format ? "must be true in format 3" : "is only allowed in formats 3 to 5");
   }
   const FeatureLayout layout = m.layout();
 

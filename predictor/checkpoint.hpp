@@ -26,6 +26,10 @@ inline constexpr const char* kFusionCheckpointFormatFollow = "trajfuse.fusion-ch
 // config.fusion.extended.follow.enabled says, before them): a build that
 // knows only formats 1 to 3 refuses it on its `format` line.
 inline constexpr const char* kFusionCheckpointFormatSharpTurns = "trajfuse.fusion-checkpoint/4";
+// Format 2 with the baseline's other modes as candidates (and the follow and
+// sharp-turn candidates as their keys say, before them): a build that knows
+// only formats 1 to 4 refuses it on its `format` line.
+inline constexpr const char* kFusionCheckpointFormatBaselineModes = "trajfuse.fusion-checkpoint/5";
 
 // Provenance of a model trained now: trajfuse version, git commit, build type,
 // the hash of the resolved configs, the seed, and `inputs` (caller's record of

@@ -37,7 +37,7 @@ FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame fr
 FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame,
                                const LeaderContextConfig* leader, const MapContextConfig* map,
                                const FollowCandidateConfig* follow, const LeaderContextConfig* follow_search,
-                               const SharpTurnConfig* sharp_turns)
+                               const SharpTurnConfig* sharp_turns, const BaselineModesConfig* baseline_modes)
     : FeatureBuilder(predictor, frame) {
   if (leader) {
     leader_ = true;
@@ -61,15 +61,24 @@ FeatureBuilder::FeatureBuilder(const PredictorConfig& predictor, FeatureFrame fr
     sharp_turns_config_ = *sharp_turns;
     layout_.extra += 2;
   }
+  if (baseline_modes) {
+    if (baseline_modes->count < 1 || baseline_modes->count > kMaxBaselineAlternatives) {
+      throw InputError("the baseline's alternatives must number 1 to " + std::to_string(kMaxBaselineAlternatives));
+    }
+    alternatives_ = baseline_modes->count;
+    layout_.context += 1 + alternatives_;
+    layout_.extra += alternatives_;
+  }
 }
 
-std::vector<std::string> extra_candidate_names(bool follow, bool sharp_turns) {
+std::vector<std::string> extra_candidate_names(bool follow, bool sharp_turns, int baseline_alternatives) {
   std::vector<std::string> names;
   if (follow) names.emplace_back("follow");
   if (sharp_turns) {
     names.emplace_back("sharp_left");
     names.emplace_back("sharp_right");
   }
+  for (int i = 0; i < baseline_alternatives; ++i) names.push_back("baseline_mode_" + std::to_string(i + 2));
   return names;
 }
 
@@ -243,6 +252,7 @@ void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, F
   }
   in.world[0] = baseline;
   to_local(in.frame, in.world[0], horizon, in.local[0]);
+  if (alternatives_ > 0) add_baseline_alternatives(baseline, in, context);
   assemble_features(layout_, in.local, in.ekf.mode_probs, in.ekf.motion_summary, features);
   auto offset = static_cast<std::size_t>(layout_.context_offset());
   if (leader_) {
@@ -254,6 +264,10 @@ void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, F
   if (map_) {
     map_features(map_config_, history.back(), in.ekf.state[UnicycleModel::THETA], context,
                  features.subspan(offset, kMapContextSize));
+    offset += kMapContextSize;
+  }
+  if (alternatives_ > 0) {
+    for (int i = 0; i <= alternatives_; ++i) features[offset + i] = in.baseline_probs[i];
   }
   // C - C_0 of every extra candidate ends phi.
   const double* c0 = in.local[0].data();
@@ -261,6 +275,63 @@ void FeatureBuilder::assemble(HistoryView history, const Trajectory& baseline, F
     const double* ck = in.local[kNumFusionCandidates + i].data();
     const auto base = static_cast<std::size_t>(layout_.extra_offset(i));
     for (int j = 0; j < layout_.trajectory_size(); ++j) features[base + j] = ck[j] - c0[j];
+  }
+}
+
+void FeatureBuilder::add_baseline_alternatives(const Trajectory& baseline, FusionInputs& in,
+                                               const AgentContext* context) const {
+  const int horizon = layout_.horizon;
+  const int first = layout_.candidates() - alternatives_;
+  in.baseline_probs.fill(0.0);
+  std::span<const Trajectory> modes;
+  std::span<const double> probs;
+  if (context) {
+    modes = context->baseline_modes;
+    probs = context->baseline_probs;
+  }
+  if (modes.size() != probs.size()) {
+    throw InputError("baseline has " + std::to_string(modes.size()) + " modes and " + std::to_string(probs.size()) +
+                     " probabilities");
+  }
+  // A single-mode baseline (or none given): C_0 is all it predicts.
+  if (modes.empty()) in.baseline_probs[0] = 1.0;
+  // Modes by decreasing probability, first on ties (Prediction::most_probable's rule).
+  std::array<int, kMaxBaselineModes> order{};
+  if (modes.size() > order.size()) {
+    throw InputError("baseline has " + std::to_string(modes.size()) + " modes, at most " +
+                     std::to_string(order.size()) + " can be fused");
+  }
+  const int n = static_cast<int>(modes.size());
+  for (int k = 0; k < n; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.begin() + n, [&](int a, int b) { return probs[a] > probs[b]; });
+  // C_0 is the first mode equal to it (by value: K-mode fusion passes each
+  // mode in turn, top-1 fusion the most probable); the others, in order, are
+  // its alternatives.
+  bool c0_found = false;
+  int next = 0;
+  for (int r = 0; r < n; ++r) {
+    const Trajectory& m = modes[order[r]];
+    if (m.rows() != horizon || !m.allFinite()) {
+      throw InputError("baseline mode " + std::to_string(order[r]) + " has " + std::to_string(m.rows()) +
+                       " points" + (m.allFinite() ? "" : " with non-finite values") + ", expected " +
+                       std::to_string(horizon) + " finite points");
+    }
+    if (!c0_found && m == baseline) {
+      c0_found = true;
+      in.baseline_probs[0] = probs[order[r]];
+      continue;
+    }
+    if (next < alternatives_) {
+      in.world[first + next] = m;
+      to_local(in.frame, m, horizon, in.local[first + next]);
+      in.baseline_probs[1 + next] = probs[order[r]];
+      ++next;
+    }
+  }
+  // Missing alternatives: C_0 itself at probability 0.
+  for (; next < alternatives_; ++next) {
+    in.world[first + next] = baseline;
+    in.local[first + next] = in.local[0];
   }
 }
 

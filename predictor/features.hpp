@@ -19,10 +19,12 @@ namespace trajfuse {
 
 // Candidates fused: C_0 (baseline) and the EKF modes C_1..C_M (the paper);
 // the extended variant may add, in this order, the follow candidate
-// (follow_candidate.hpp) and the two sharp-turn candidates (SharpTurnConfig),
-// hence room for three more.
+// (follow_candidate.hpp), the two sharp-turn candidates (SharpTurnConfig) and
+// up to kMaxBaselineAlternatives of the baseline's other modes
+// (BaselineModesConfig).
 inline constexpr int kNumFusionCandidates = kNumModes + 1;
-inline constexpr int kMaxExtraCandidates = 3;
+inline constexpr int kMaxBaselineAlternatives = 7;
+inline constexpr int kMaxExtraCandidates = 3 + kMaxBaselineAlternatives;
 inline constexpr int kMaxFusionCandidates = kNumFusionCandidates + kMaxExtraCandidates;
 
 // The two sharp-turn candidates of the extended variant (docs/fusion.md "The
@@ -39,9 +41,25 @@ struct SharpTurnConfig {
   double accel = 0.0;      // m/s^2 through the turn (negative: braking)
 };
 
+// The baseline's other modes as candidates (docs/fusion.md "The baseline's
+// other modes"): after the sharp turns, the `count` most probable modes of
+// the baseline prediction other than C_0, most probable first (first on
+// ties), each with its probability as a feature. Why: a multimodal
+// predictor's second and third modes often hold the braking or the turn its
+// top mode missed (on the seed-4 set the best of its top 2 modes is 26 %
+// better than its top mode), and the EKF's evidence can tell which. A
+// prediction with fewer modes fills the missing ones with C_0 at
+// probability 0: a copy of C_0 adds nothing to the convex combination.
+inline constexpr int kMaxBaselineModes = 64;  // modes a prediction may have for this
+struct BaselineModesConfig {
+  bool enabled = false;
+  int count = 4;  // alternatives to C_0, 1..kMaxBaselineAlternatives
+};
+
 // The names of the extra candidates, in their order (checkpoint
-// network.candidates, evaluate's weight columns).
-std::vector<std::string> extra_candidate_names(bool follow, bool sharp_turns);
+// network.candidates, evaluate's weight columns): follow, sharp_left,
+// sharp_right, then baseline_mode_2.. (the rank of the mode by probability).
+std::vector<std::string> extra_candidate_names(bool follow, bool sharp_turns, int baseline_alternatives = 0);
 inline constexpr int kMotionSummarySize = 5;
 
 enum class FeatureFrame { kHeading, kTranslate };
@@ -104,8 +122,21 @@ struct AgentContext {
   double length = 0.0;  // the agent's own length, m (0 if unknown)
   std::span<const Neighbor> neighbors;
   std::span<const LaneCenterline> map;
+  // The baseline prediction's modes and probabilities (BaselineModesConfig);
+  // empty: a single-mode baseline, C_0 alone.
+  std::span<const Trajectory> baseline_modes;
+  std::span<const double> baseline_probs;
 };
-inline AgentContext agent_context(const Sample& s) { return AgentContext{s.length, s.neighbors, s.map}; }
+inline AgentContext agent_context(const Sample& s) { return AgentContext{s.length, s.neighbors, s.map, {}, {}}; }
+// With the baseline prediction's modes (nullptr: none).
+inline AgentContext agent_context(const Sample& s, const Prediction* p) {
+  AgentContext c = agent_context(s);
+  if (p) {
+    c.baseline_modes = p->modes;
+    c.baseline_probs = p->probs;
+  }
+  return c;
+}
 
 // The leader of LeaderContextConfig's search (the nearest neighbour ahead in
 // the lane corridor of the heading frame at `now`): the neighbour, its
@@ -137,8 +168,12 @@ void map_features(const MapContextConfig& config, const Point2& now, double head
 struct FeatureLayout {
   int horizon = 6;
   int modes = kNumModes;
-  int context = 0;  // kLeaderContextSize with leader context + kMapContextSize with map context
-  int extra = 0;    // candidates beyond C_0..C_M (follow, then sharp left and right); their C - C_0 end phi
+  // kLeaderContextSize with leader context + kMapContextSize with map context
+  // + 1 + alternatives with the baseline's modes (their probabilities)
+  int context = 0;
+  // candidates beyond C_0..C_M (follow, sharp left and right, the baseline's
+  // alternatives); their C - C_0 end phi
+  int extra = 0;
 
   int trajectory_size() const { return 2 * horizon; }
   int baseline_offset() const { return 0; }
@@ -181,6 +216,8 @@ FrameTransform make_feature_frame(FeatureFrame frame, const Point2& now, double 
 struct FusionInputs {
   CandidateSet ekf;
   FrameTransform frame;
+  // With the baseline's modes: p(C_0), then each alternative's (0: absent).
+  std::array<double, kMaxBaselineAlternatives + 1> baseline_probs{};
   std::array<Trajectory, kMaxFusionCandidates> world;  // C_0..C_M and extras, world frame
   std::array<Trajectory, kMaxFusionCandidates> local;  // the same in the feature frame
 };
@@ -193,10 +230,12 @@ class FeatureBuilder {
   // variant; a null config leaves its block out).
   // `follow` adds the follow candidate; its leader is found with `leader`'s
   // search rules (required then, whether or not the leader block is on).
-  // `sharp_turns` adds the two sharp-turn candidates after it.
+  // `sharp_turns` adds the two sharp-turn candidates after it, and
+  // `baseline_modes` the baseline's alternatives (from the context) last.
   FeatureBuilder(const PredictorConfig& predictor, FeatureFrame frame, const LeaderContextConfig* leader,
                  const MapContextConfig* map, const FollowCandidateConfig* follow = nullptr,
-                 const LeaderContextConfig* follow_search = nullptr, const SharpTurnConfig* sharp_turns = nullptr);
+                 const LeaderContextConfig* follow_search = nullptr, const SharpTurnConfig* sharp_turns = nullptr,
+                 const BaselineModesConfig* baseline_modes = nullptr);
 
   // history: config.history finite points; baseline: config.horizon points.
   // Throws InputError otherwise. Fills `inputs` and writes phi into
@@ -207,8 +246,9 @@ class FeatureBuilder {
   // EKF run and one set of extra candidates (K-mode fusion, docs/fusion.md):
   // prepare() validates the history and fills everything but C_0 (EKF,
   // frame, C_1..C_M, the follow candidate, whose leader comes with
-  // `context`, and the sharp turns); assemble() puts `baseline` in as C_0 and
-  // writes phi, with the context blocks from the same `context`.
+  // `context`, and the sharp turns); assemble() puts `baseline` in as C_0,
+  // takes the baseline's alternatives to it from `context`, and writes phi,
+  // with the context blocks from the same `context`.
   // build() = prepare() + assemble(), the same arithmetic, so the numbers
   // are identical.
   void prepare(HistoryView history, FusionInputs& inputs, const AgentContext* context = nullptr) const;
@@ -232,6 +272,10 @@ class FeatureBuilder {
   LeaderContextConfig follow_search_;
   bool sharp_turns_ = false;
   SharpTurnConfig sharp_turns_config_;
+  int alternatives_ = 0;  // BaselineModesConfig::count when on
+  // The baseline's alternatives to `baseline` into in.world/in.local and
+  // in.baseline_probs (assemble()).
+  void add_baseline_alternatives(const Trajectory& baseline, FusionInputs& in, const AgentContext* context) const;
 };
 
 // phi from candidates already in the feature frame (C_0..C_M), the mode

@@ -46,7 +46,12 @@ void declare_keys(ConfigKeys& k, FusionConfig& c) {
       .add("extended.sharp_turns.yaw_rate", e.sharp_turns.yaw_rate,
            {rule([](double x) { return x > 0 && x <= 1.0; }, "must be in (0, 1] rad/s")})
       .add("extended.sharp_turns.accel", e.sharp_turns.accel, {between(-10.0, 5.0)})
+      .add("extended.baseline_modes.enabled", e.baseline_modes.enabled)
+      .add("extended.baseline_modes.count", e.baseline_modes.count,
+           {between(1, kMaxBaselineAlternatives)})
       .add("extended.regime_balance", e.regime_balance, {closed_unit()})
+      .add("extended.heldout_fit", e.heldout_fit,
+           {rule([](double x) { return x >= 0 && x < 1; }, "must be in [0, 1)")})
       .add("features.std_floor", c.std_floor, {positive()})
       .add("network.hidden", c.hidden, {rule([](double h) { return h >= 1 && h <= 4096; },
                                             "sizes must be between 1 and 4096")})
@@ -82,12 +87,20 @@ FusionConfig from_node(const YAML::Node& root_node, const std::string& name,
       features.fail(key, std::string("is invalid: ") + e.what());
     }
   });
+  // The extended variant's own objective terms; absent: objective's.
   keys.add_custom("extended.objective.l_guard", [&](YamlMap& objective, const std::string& key) {
-    if (!objective.has(key)) return;  // absent: objective.l_guard
+    if (!objective.has(key)) return;
     double v = 0.0;
     objective.read(key, v);
     if (!(v >= 0.0 && std::isfinite(v))) objective.fail(key, "must be a finite number >= 0");
     c.extended.l_guard = v;
+  });
+  keys.add_custom("extended.objective.smooth_l1_beta", [&](YamlMap& objective, const std::string& key) {
+    if (!objective.has(key)) return;
+    double v = 0.0;
+    objective.read(key, v);
+    if (!(v > 0.0 && std::isfinite(v))) objective.fail(key, "must be a finite number > 0");
+    c.extended.smooth_l1_beta = v;
   });
   keys.read(root_node, name);
   c.variant = variant == "paper" ? FusionVariant::kPaper : FusionVariant::kExtended;
@@ -96,6 +109,15 @@ FusionConfig from_node(const YAML::Node& root_node, const std::string& name,
 }
 
 }  // namespace
+
+std::vector<std::string> candidate_names(const FusionConfig& fusion) {
+  std::vector<std::string> names = {"baseline"};
+  for (auto m : kModeNames) names.emplace_back(m);
+  for (auto& e : extra_candidate_names(fusion.follow_candidate(), fusion.sharp_turns(), fusion.baseline_alternatives())) {
+    names.push_back(e);
+  }
+  return names;
+}
 
 std::string fusion_variant_name(FusionVariant v) { return v == FusionVariant::kPaper ? "paper" : "extended"; }
 
@@ -107,6 +129,9 @@ void FusionConfig::validate(const std::string& where) const {
   if (hidden.empty()) throw InputError(where + ": key 'network.hidden' must list at least one hidden layer size");
   if (extended.l_guard && !(*extended.l_guard >= 0.0 && std::isfinite(*extended.l_guard))) {
     throw InputError(where + ": key 'extended.objective.l_guard' must be a finite number >= 0");
+  }
+  if (extended.smooth_l1_beta && !(*extended.smooth_l1_beta > 0.0 && std::isfinite(*extended.smooth_l1_beta))) {
+    throw InputError(where + ": key 'extended.objective.smooth_l1_beta' must be a finite number > 0");
   }
 }
 
@@ -180,7 +205,13 @@ nlohmann::ordered_json fusion_config_to_json(const FusionConfig& c) {
     j["extended"]["sharp_turns"] = {
         {"enabled", true}, {"yaw_rate", e.sharp_turns.yaw_rate}, {"accel", e.sharp_turns.accel}};
   }
-  if (e.l_guard) j["extended"]["objective"] = {{"l_guard", *e.l_guard}};
+  // Written only when set: checkpoints without it are byte for byte what they were.
+  if (e.heldout_fit > 0) j["extended"]["heldout_fit"] = e.heldout_fit;
+  if (e.baseline_modes.enabled) {
+    j["extended"]["baseline_modes"] = {{"enabled", true}, {"count", e.baseline_modes.count}};
+  }
+  if (e.l_guard) j["extended"]["objective"]["l_guard"] = *e.l_guard;
+  if (e.smooth_l1_beta) j["extended"]["objective"]["smooth_l1_beta"] = *e.smooth_l1_beta;
   return j;
 }
 

@@ -4,6 +4,7 @@
 #include <unordered_set>
 
 #include "predictor/errors.hpp"
+#include "predictor/fnv1a.hpp"
 #include "predictor/fusion_objective.hpp"
 
 namespace trajfuse {
@@ -67,15 +68,35 @@ std::vector<const Prediction*> match_predictions(const std::vector<Sample>& samp
   return out;
 }
 
-std::vector<const Trajectory*> match_baselines(const std::vector<Sample>& samples,
-                                               const std::string& samples_name,
-                                               const std::vector<Prediction>& predictions,
-                                               const std::string& predictions_name) {
+std::vector<const Trajectory*> most_probable_modes(const std::vector<const Prediction*>& predictions) {
   std::vector<const Trajectory*> out;
-  for (const Prediction* p : match_predictions(samples, samples_name, predictions, predictions_name)) {
-    out.push_back(&p->most_probable());
-  }
+  out.reserve(predictions.size());
+  for (const Prediction* p : predictions) out.push_back(&p->most_probable());
   return out;
+}
+
+std::size_t move_heldout_share(double fit, std::vector<Sample>& heldout, std::vector<Sample>& train,
+                               const std::string& heldout_name) {
+  if (!(fit > 0.0)) return 0;
+  std::vector<Sample> keep;
+  std::size_t moved = 0;
+  for (Sample& s : heldout) {
+    const std::uint64_t h =
+        mix64(s.scene.empty() && s.agent.empty() ? fnv1a64(s.id) : fnv1a64(s.scene + "/" + s.agent));
+    // The top 53 bits as a double in [0, 1).
+    if (static_cast<double>(h >> 11) * 0x1.0p-53 < fit) {
+      train.push_back(std::move(s));
+      ++moved;
+    } else {
+      keep.push_back(std::move(s));
+    }
+  }
+  heldout = std::move(keep);
+  if (heldout.empty()) {
+    throw InputError(heldout_name + ": extended.heldout_fit " + std::to_string(fit) + " moves all " +
+                     std::to_string(moved) + " held-out samples into training; none is left to choose the checkpoint");
+  }
+  return moved;
 }
 
 void check_disjoint(const std::vector<Sample>& a, const std::string& a_name,
@@ -110,8 +131,8 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
 
 FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vector<Sample>& samples,
                                    const std::vector<const Trajectory*>& baselines, const FusionConfig& config,
-                                   const std::string& name) {
-  const double smooth_l1_beta = config.objective.smooth_l1_beta;
+                                   const std::string& name, const std::vector<const Prediction*>* predictions) {
+  const double smooth_l1_beta = config.training_objective().smooth_l1_beta;
   const bool extended = !config.is_paper();
   const double dt = builder.generator().config().dt;
   const FeatureLayout& layout = builder.layout();
@@ -137,7 +158,7 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
         throw InputError("future has " + std::to_string(s.future.size()) + " points, expected " +
                          std::to_string(layout.horizon));
       }
-      const AgentContext context = agent_context(s);
+      const AgentContext context = agent_context(s, predictions ? (*predictions)[i] : nullptr);
       builder.build(s.history, *baselines[i], inputs,
                     {d.features.col(i).data(), static_cast<std::size_t>(layout.length())}, &context);
     } catch (const InputError& e) {

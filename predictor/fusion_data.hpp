@@ -20,11 +20,19 @@ std::vector<const Prediction*> match_predictions(const std::vector<Sample>& samp
                                                  const std::string& samples_name,
                                                  const std::vector<Prediction>& predictions,
                                                  const std::string& predictions_name);
-// C_0 for each sample: the most probable mode of its prediction (the same checks).
-std::vector<const Trajectory*> match_baselines(const std::vector<Sample>& samples,
-                                               const std::string& samples_name,
-                                               const std::vector<Prediction>& predictions,
-                                               const std::string& predictions_name);
+
+// C_0 of each prediction: its most probable mode.
+std::vector<const Trajectory*> most_probable_modes(const std::vector<const Prediction*>& predictions);
+
+// extended.heldout_fit: moves the share `fit` of the held-out samples to the
+// end of `train`, whole agents at a time (an agent is in the share when the
+// FNV-1a hash of "scene/agent", or of the id when both are empty, through
+// mix64 maps below `fit` in [0, 1)), keeping both sets' order. Deterministic and independent
+// of the file order. Returns how many moved; throws InputError naming
+// `heldout_name` when no held-out sample would be left to choose the
+// checkpoint.
+std::size_t move_heldout_share(double fit, std::vector<Sample>& heldout, std::vector<Sample>& train,
+                               const std::string& heldout_name);
 
 // Throws InputError when the two sets share a sample id (a held-out sample
 // that is also trained on would make checkpoint selection meaningless).
@@ -53,9 +61,12 @@ FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vec
                                    double smooth_l1_beta, const std::string& name);
 // The same with what the fusion config's variant needs: the leader context
 // from each sample's neighbours, the standstill gate and the regimes.
+// `predictions` (one per sample, or null: single-mode baselines) give the
+// baseline's other modes (extended.baseline_modes).
 FusionDataset build_fusion_dataset(const FeatureBuilder& builder, const std::vector<Sample>& samples,
                                    const std::vector<const Trajectory*>& baselines, const FusionConfig& config,
-                                   const std::string& name);
+                                   const std::string& name,
+                                   const std::vector<const Prediction*>* predictions = nullptr);
 
 // The regime names of method.md section 9 in the order of FusionDataset::regime.
 int regime_index(const std::string& name);

@@ -43,10 +43,11 @@ struct FusionModel {
   nlohmann::ordered_json provenance = nlohmann::ordered_json::object();
 
   FeatureLayout layout() const {
+    const int alternatives = fusion.baseline_alternatives();
     return FeatureLayout{predictor.horizon, kNumModes,
                          (fusion.leader_context() ? kLeaderContextSize : 0) +
-                             (fusion.map_context() ? kMapContextSize : 0),
-                         (fusion.follow_candidate() ? 1 : 0) + (fusion.sharp_turns() ? 2 : 0)};
+                             (fusion.map_context() ? kMapContextSize : 0) + (alternatives > 0 ? 1 + alternatives : 0),
+                         (fusion.follow_candidate() ? 1 : 0) + (fusion.sharp_turns() ? 2 : 0) + alternatives};
   }
 };
 
@@ -57,7 +58,8 @@ inline FeatureBuilder make_feature_builder(const PredictorConfig& predictor, con
   return FeatureBuilder(predictor, fusion.frame, fusion.leader_context() ? &fusion.extended.leader : nullptr,
                         fusion.map_context() ? &fusion.extended.map : nullptr,
                         fusion.follow_candidate() ? &fusion.extended.follow : nullptr, &fusion.extended.leader,
-                        fusion.sharp_turns() ? &fusion.extended.sharp_turns : nullptr);
+                        fusion.sharp_turns() ? &fusion.extended.sharp_turns : nullptr,
+                        fusion.baseline_modes() ? &fusion.extended.baseline_modes : nullptr);
 }
 
 }  // namespace trajfuse

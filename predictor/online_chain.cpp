@@ -223,7 +223,7 @@ void OnlineChain::run_baseline(std::span<const Sample> agents, std::vector<Onlin
   for (std::size_t j = 0; j < batch.size(); ++j) {
     histories_[j] = batch[j].history;
     c0_[j] = &predictions_[j].most_probable();
-    contexts_[j] = agent_context(batch[j]);
+    contexts_[j] = agent_context(batch[j], &predictions_[j]);
   }
   fusion_->fuse_batch(histories_, c0_, fused_, contexts_);
   for (std::size_t j = 0; j < batch.size(); ++j) out[full_index_[j]].future = fused_[j].fused;

@@ -27,6 +27,12 @@ class PyFusionModel {
 
   py::tuple fuse(const py::handle& histories, const py::handle& baseline) {
     const PredictorConfig& config = predictor_config();
+    // Without them the model would see a single-mode baseline it was not
+    // trained on and answer something else than `trajfuse fuse`.
+    if (pipeline_->model().fusion.baseline_modes()) {
+      bad_argument("this model fuses the baseline's other modes too (extended.baseline_modes, checkpoint format 5), "
+                   "which fuse(histories, baseline) does not take; use `trajfuse fuse`");
+    }
     const PointRows h = point_rows(histories, "histories", 0, config.history, "the model's history length");
     const PointRows b = point_rows(baseline, "baseline", 0, config.horizon, "the model's horizon");
     if (h.count != b.count) {

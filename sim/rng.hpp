@@ -36,12 +36,7 @@ class Rng {
   std::mt19937_64 gen_;
 };
 
-inline std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
+using trajfuse::mix64;  // predictor/fnv1a.hpp
 
 // A number in [0, 1) fixed by (seed, salt, name): whether a vehicle belongs to
 // a stressor's chosen share does not depend on when or in which order it is asked.

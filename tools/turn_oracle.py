@@ -22,9 +22,11 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "python"))
 import fusion_reference as ref  # noqa: E402
 import fusion_reference_extended as ext  # noqa: E402
+from tool_io import ToolInputError, field, read_jsonl, run_tool  # noqa: E402
 
 
 def main():
@@ -37,23 +39,28 @@ def main():
     a = ap.parse_args()
     turns = [tuple(float(x) for x in t.split(",")) for t in (a.turn or ["0.35,0", "0.35,-1", "0.30,-0.5", "0.45,-1"])]
     regimes = a.regime or ["left", "right"]
-    pcfg = json.load(open(a.model))["config"]["predictor"]
+    try:
+        with open(a.model) as f:
+            pcfg = json.load(f)["config"]["predictor"]
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise ToolInputError("%s: not a fusion checkpoint with config.predictor (%s)" % (a.model, e))
     pred = ref.Predictor(pcfg)
     samples = {}
-    with open(a.samples) as f:
-        for line in f:
-            s = json.loads(line)
-            if s["regime"] in regimes:
-                samples[s["id"]] = s
+    for n, s in read_jsonl(a.samples):
+        where = "%s:%d" % (a.samples, n)
+        if field(s, "regime", where) in regimes:
+            field(s, "future", where)
+            field(s, "history", where)
+            samples[field(s, "id", where)] = s
     baselines = {}
-    with open(a.baseline) as f:
-        for line in f:
-            p = json.loads(line)
-            if p["id"] in samples:
-                baselines[p["id"]] = np.array(ref.most_probable(p), dtype=float)
+    for n, p in read_jsonl(a.baseline):
+        where = "%s:%d" % (a.baseline, n)
+        if field(p, "id", where) in samples:
+            field(p, "modes", where)
+            baselines[p["id"]] = np.array(ref.most_probable(p), dtype=float)
     missing = [i for i in samples if i not in baselines]
     if missing:
-        sys.exit("turn_oracle: no baseline prediction for sample '%s'" % missing[0])
+        raise ToolInputError("%s: no baseline prediction for sample '%s'" % (a.baseline, missing[0]))
     keys = ["C_0", "C_0..C_5"] + ["+ sharp %g rad/s, %g m/s^2" % t for t in turns]
     oracle = {r: {k: [] for k in keys} for r in regimes}
     for i, s in samples.items():
@@ -73,4 +80,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_tool("turn_oracle", main)

@@ -107,7 +107,7 @@ TEST(FollowFeatures, CandidateEndsPhiAndIsTheCvCandidateWithoutALeader) {
   for (int j = 0; j < 12; ++j) EXPECT_EQ(phi[110 + j], in.local[6].data()[j] - in.local[0].data()[j]);
   // A standing car 25 m ahead (gap 21 m): the candidate brakes, C_6 falls behind CV.
   const std::vector<Neighbor> nbs = {follow_car(60.0, 0.0)};
-  const AgentContext ctx{4.0, nbs, {}};
+  const AgentContext ctx{4.0, nbs, {}, {}, {}};
   b.build(h, c0, in, phi, &ctx);
   EXPECT_LT(in.world[6](5, 0), in.world[1](5, 0) - 5.0);
   EXPECT_LT(in.world[6](5, 0), 60.0 - 4.0);
@@ -191,7 +191,7 @@ TEST(FollowPipeline, SevenWeightsSumToOneAndTheFusedPathIsTheirCombination) {
   Trajectory c0(6, 2);
   for (int t = 0; t < 6; ++t) c0.row(t) << 35.0 + 5.0 * (t + 1), 0.3;
   const std::vector<Neighbor> nbs = {follow_car(60.0, 0.0)};
-  const AgentContext ctx{4.0, nbs, {}};
+  const AgentContext ctx{4.0, nbs, {}, {}, {}};
   // Without context (follow = CV): seven positive weights summing to 1.
   const FusionResult alone = pipeline.fuse(h, c0);
   EXPECT_EQ(alone.count, 7);

@@ -10,8 +10,9 @@ namespace trajfuse {
 namespace {
 
 // The shipped file is the extended variant with every value at its built-in
-// default, except the two that older format-2 files must keep reading as off
-// (the follow candidate, the extended guard weight: absent in them); the
+// default, except those that older files must keep reading as off (the
+// follow candidate, the sharp turns, the baseline's modes, the extended
+// objective terms and the held-out share: absent in them); the
 // built-in `variant` stays paper (a config without the key, such as the numpy
 // reference test's, is method.md), and `variant: paper` in the file is
 // exactly the built-in paper config.
@@ -21,8 +22,10 @@ TEST(FusionConfig, ShippedFileIsTheExtendedVariantWithTheDefaultsInCode) {
   expected.variant = FusionVariant::kExtended;
   expected.extended.follow.enabled = true;
   expected.extended.sharp_turns.enabled = true;
-  expected.extended.regime_balance = 0.25;
+  expected.extended.baseline_modes.enabled = true;
   expected.extended.l_guard = 0.25;
+  expected.extended.smooth_l1_beta = 0.1;
+  expected.extended.heldout_fit = 0.75;
   EXPECT_EQ(dump_json(fusion_config_to_json(file)), dump_json(fusion_config_to_json(expected)));
   const std::string text = read_text_file(test::source_dir() + "/configs/fusion.yaml");
   const std::size_t at = text.find("variant: extended\n");

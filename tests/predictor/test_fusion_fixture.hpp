@@ -50,9 +50,9 @@ inline FusionModel small_model_of(const FusionConfig& c, int train_n, int train_
   const FeatureBuilder builder = make_feature_builder(p, c);
   auto data = [&](const char* name, int n, int seed) {
     const SyntheticSet set = make_synthetic_set(name, n, seed);
-    std::vector<const Trajectory*> baselines;
-    for (const auto& b : set.baselines) baselines.push_back(&b.most_probable());
-    return build_fusion_dataset(builder, set.samples, baselines, c, name);
+    std::vector<const Prediction*> predictions;
+    for (const auto& b : set.baselines) predictions.push_back(&b);
+    return build_fusion_dataset(builder, set.samples, most_probable_modes(predictions), c, name, &predictions);
   };
   FusionModel m = train_fusion(p, c, data("t", train_n, train_seed), data("h", heldout_n, heldout_seed));
   m.provenance = {{"note", "test"}};

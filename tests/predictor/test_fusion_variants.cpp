@@ -32,7 +32,7 @@ Neighbor car(std::vector<Point2> history, double heading, double speed, double l
 
 std::array<double, kLeaderContextSize> leader(const std::vector<Neighbor>& nbs, double own_length = 4.0) {
   std::array<double, kLeaderContextSize> out{};
-  const AgentContext ctx{own_length, nbs, {}};
+  const AgentContext ctx{own_length, nbs, {}, {}, {}};
   leader_features(LeaderContextConfig{}, Point2(35.0, 0.0), 0.0, 10.0, 0.5, &ctx, out);
   return out;
 }
@@ -93,7 +93,7 @@ LaneCenterline lane(std::vector<Point2> points) {
 
 std::array<double, kMapContextSize> map_of(const std::vector<LaneCenterline>& lanes) {
   std::array<double, kMapContextSize> out{};
-  const AgentContext ctx{4.0, {}, lanes};
+  const AgentContext ctx{4.0, {}, lanes, {}, {}};
   map_features(MapContextConfig{}, Point2(35.0, 0.0), 0.0, &ctx, out);
   return out;
 }

@@ -22,7 +22,7 @@ def load_checkpoint(path):
     if doc["checksum"] != "fnv1a64:" + ref.fnv1a64_hex(raw[:at]):
         raise ValueError("checksum mismatch")
     if doc["format"] not in ("trajfuse.fusion-checkpoint/2", "trajfuse.fusion-checkpoint/3",
-                             "trajfuse.fusion-checkpoint/4"):
+                             "trajfuse.fusion-checkpoint/4", "trajfuse.fusion-checkpoint/5"):
         raise ValueError("not an extended checkpoint: " + doc["format"])
     return doc
 
@@ -190,7 +190,28 @@ def standing(history, gate, dt):
     return all(np.linalg.norm(h[i] - h[i - 1]) < gate["speed"] * dt for i in range(len(h) - steps, len(h)))
 
 
-def fuse(doc, sample, c0):
+def baseline_alternatives(count, prediction, c0):
+    """The baseline's modes other than C_0, most probable first (ties: the
+    earlier mode), padded with C_0 at probability 0; and p(C_0)."""
+    modes = [np.array(m, dtype=float) for m in prediction["modes"]] if prediction else []
+    probs = list(prediction["probs"]) if prediction else []
+    ranked = sorted(range(len(modes)), key=lambda k: -probs[k])
+    p0, alts, alt_probs = (1.0 if not modes else 0.0), [], []
+    c0_seen = False
+    for k in ranked:
+        if not c0_seen and np.array_equal(modes[k], c0):
+            c0_seen, p0 = True, probs[k]
+        elif len(alts) < count:
+            alts.append(modes[k])
+            alt_probs.append(probs[k])
+    while len(alts) < count:
+        alts.append(np.array(c0, dtype=float))
+        alt_probs.append(0.0)
+    return p0, alts, alt_probs
+
+
+def fuse(doc, sample, c0, prediction=None):
+    """prediction: the baseline's record (modes, probs), for baseline_modes."""
     ext = doc["config"]["fusion"]["extended"]
     dt = doc["config"]["predictor"]["sample"]["dt"]
     phi, world, x_hat = paper_phi(doc, sample["history"], c0)
@@ -204,6 +225,11 @@ def fuse(doc, sample, c0):
         extras.append(follow_trajectory(ext["follow"], ext["leader"], sample, x_hat, world[1], dt, len(c0)))
     if ext.get("sharp_turns", {}).get("enabled", False):
         extras += sharp_turn_trajectories(ext["sharp_turns"], doc["config"]["predictor"], x_hat, omega_rep)
+    if ext.get("baseline_modes", {}).get("enabled", False):
+        p0, alts, alt_probs = baseline_alternatives(ext["baseline_modes"]["count"], prediction,
+                                                    np.array(c0, dtype=float))
+        phi = np.concatenate([phi, [p0] + alt_probs])
+        extras += alts
     if extras:
         if doc["features"]["frame"] == "heading":
             c, s = math.cos(x_hat[2]), math.sin(x_hat[2])

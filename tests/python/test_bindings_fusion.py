@@ -123,6 +123,19 @@ def test_bad_checkpoints_raise_value_error(data, tmp_path):
         trajfuse.FusionModel.load(str(cut))
 
 
+def test_a_model_of_the_baseline_modes_is_refused_not_answered_single_mode(data, tmp_path):
+    (tmp_path / "modes.yaml").write_text("variant: extended\nextended:\n  baseline_modes: {enabled: true, count: 1}\n"
+                                         "network:\n  hidden: [8]\ntraining:\n  epochs: 1\n")
+    model_path = str(tmp_path / "modes.json")
+    paths = data["paths"]
+    cli("train-fusion", "--train", paths["train"], "--heldout", paths["heldout"], "--baseline", paths["baseline"],
+        "--config", str(tmp_path / "modes.yaml"), "--out", model_path, "--quiet")
+    model = trajfuse.FusionModel.load(model_path)
+    h = histories_of(data["heldout"][:3])
+    with pytest.raises(ValueError, match="baseline's other modes"):
+        model.fuse(h, np.zeros((3, 6, 2)))
+
+
 def predict_cli(data, name, *extra):
     out = str(data["dir"] / (name + ".jsonl"))
     cli("predict", "--predictor", name, "--samples", data["paths"]["heldout"], "--out", out, *extra)

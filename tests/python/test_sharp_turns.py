@@ -80,15 +80,21 @@ def test_evaluate_reports_the_sharp_turn_weights(sharp_model):
             assert abs(float(row[col]) - fused[row[ids]]["weights"][k]) < 1e-12
 
 
-def test_ten_weights_are_refused_naming_the_line(sharp_model):
+def test_ten_or_seventeen_weights_are_refused_naming_the_line(sharp_model):
     d, paths, _, fused_path = sharp_model
-    recs = read_jsonl(str(fused_path))
-    recs[2]["weights"] = recs[2]["weights"] + [0.0]
-    bad = d / "ten.jsonl"
-    fusion_synthetic.write_jsonl(str(bad), recs)
-    out = d / "eval_ten"
-    r = run("evaluate", "--samples", paths["heldout"], "--baseline", paths["baseline"], "--fused", str(bad),
-            "--out", str(out))
-    assert r.returncode == 2
-    assert "ten.jsonl:3" in r.stderr and "weights" in r.stderr and len(r.stderr.strip().splitlines()) == 1
-    assert not os.path.exists(out)
+    held_ids = {s["id"] for s in read_jsonl(paths["heldout"])}
+    base = d / "baseline_heldout_ten.jsonl"
+    fusion_synthetic.write_jsonl(str(base), [p for p in read_jsonl(paths["baseline"]) if p["id"] in held_ids])
+    # Ten among nine: one model per file. Seventeen: more than any model has.
+    for extra, tag in ((1, "ten"), (8, "seventeen")):
+        recs = read_jsonl(str(fused_path))
+        recs[2]["weights"] = recs[2]["weights"] + [0.0] * extra
+        bad = d / (tag + ".jsonl")
+        fusion_synthetic.write_jsonl(str(bad), recs)
+        out = d / ("eval_" + tag)
+        r = run("evaluate", "--samples", paths["heldout"], "--baseline", str(base), "--fused", str(bad),
+                "--out", str(out))
+        assert r.returncode == 2
+        assert tag + ".jsonl:3" in r.stderr and "weights" in r.stderr, r.stderr
+        assert len(r.stderr.strip().splitlines()) == 1
+        assert not os.path.exists(out)
