@@ -302,8 +302,13 @@ void FeatureBuilder::add_baseline_alternatives(const Trajectory& baseline, Fusio
                      std::to_string(order.size()) + " can be fused");
   }
   const int n = static_cast<int>(modes.size());
-  for (int k = 0; k < n; ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.begin() + n, [&](int a, int b) { return probs[a] > probs[b]; });
+  // Insertion sort: stable, and unlike std::stable_sort it never allocates
+  // (fusion is allocation-free after construction).
+  for (int k = 0; k < n; ++k) {
+    int j = k;
+    for (; j > 0 && probs[order[j - 1]] < probs[k]; --j) order[j] = order[j - 1];
+    order[j] = k;
+  }
   // C_0 is the first mode equal to it (by value: K-mode fusion passes each
   // mode in turn, top-1 fusion the most probable); the others, in order, are
   // its alternatives.

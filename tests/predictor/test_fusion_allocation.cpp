@@ -86,6 +86,35 @@ TEST(FusionAllocation, SingleAgentFuseDoesNotAllocate) {
   }
   EXPECT_EQ(seen, 0);
 }
+// The shipped variant's pieces: the follow candidate, the sharp turns and the
+// baseline's modes (their ranking must not allocate either), batched.
+TEST(FusionAllocation, ExtendedBatchWithTheBaselineModesDoesNotAllocate) {
+  FusionConfig c = test::small_fusion_config();
+  c.variant = FusionVariant::kExtended;
+  c.extended.follow.enabled = true;
+  c.extended.sharp_turns.enabled = true;
+  c.extended.baseline_modes.enabled = true;
+  c.extended.baseline_modes.count = 3;
+  FusionPipeline pipeline(test::small_model_of(c, 120, 31, 40, 32));
+  const test::SyntheticSet set = test::make_synthetic_set("a", 40, 9);
+  std::vector<HistoryView> histories;
+  std::vector<const Trajectory*> baselines;
+  std::vector<AgentContext> contexts;
+  for (std::size_t i = 0; i < set.samples.size(); ++i) {
+    histories.emplace_back(set.samples[i].history);
+    baselines.push_back(&set.baselines[i].most_probable());
+    contexts.push_back(agent_context(set.samples[i], &set.baselines[i]));
+  }
+  std::vector<FusionResult> out(set.samples.size());
+  pipeline.fuse_batch(histories, baselines, out, contexts);  // warm up
+  long seen = 0;
+  {
+    CountAllocations counter;
+    pipeline.fuse_batch(histories, baselines, out, contexts);
+    seen = counter.count();
+  }
+  EXPECT_EQ(seen, 0);
+}
 #else
 TEST(FusionAllocation, SkippedUnderAddressSanitizer) { GTEST_SKIP() << "ASan owns malloc"; }
 #endif
