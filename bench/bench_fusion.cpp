@@ -100,7 +100,7 @@ BENCHMARK(BM_FuseBatch)->Arg(32)->Arg(256);
 // and one leader 20 m ahead of every agent, so the leader search runs.
 // follow: with the follow candidate (a seventh output, the IDM rollout);
 // sharp: with the two sharp-turn candidates after it (two more rollouts).
-// modes: with four of the baseline's other modes (thirteen outputs, 199 inputs).
+// modes: with three of the baseline's other modes (twelve outputs, 186 inputs).
 FusionModel extended_inference_model(bool follow, bool sharp = false, bool modes = false) {
   FusionModel model;
   model.fusion.variant = FusionVariant::kExtended;
@@ -170,8 +170,8 @@ BENCHMARK(BM_FuseBatchFollow)->Arg(32)->Arg(256);
 // And with the sharp turns (nine outputs, 146 inputs).
 void BM_FuseBatchFollowSharp(benchmark::State& state) { fuse_batch_extended(state, true, true); }
 BENCHMARK(BM_FuseBatchFollowSharp)->Arg(32)->Arg(256);
-// And with four of the baseline's five modes (configs/fusion.yaml's default:
-// thirteen outputs, 199 inputs).
+// And with three of the baseline's five modes (configs/fusion.yaml's default:
+// twelve outputs, 186 inputs).
 void BM_FuseBatchFollowSharpModes(benchmark::State& state) { fuse_batch_extended(state, true, true, true); }
 BENCHMARK(BM_FuseBatchFollowSharpModes)->Arg(32)->Arg(256);
 

@@ -39,7 +39,7 @@ extended:
     accel: 0.0         # m/s^2 through the turn
   baseline_modes:      # the baseline's other modes as candidates, most probable first (docs/fusion.md
     enabled: true      # "The baseline's other modes"; checkpoint format 5)
-    count: 4           # modes besides C_0, 1 to 7 (context_net gives 5 in all)
+    count: 3           # modes besides C_0, 1 to 7 (context_net gives 5 in all)
   objective:           # the extended variant's own objective terms (training only; absent:
     l_guard: 0.25      # objective's below, which stay the paper's)
     smooth_l1_beta: 0.1  # m: nearly L1, as the reported ADE (the paper's 1 m squares most errors)

@@ -35,6 +35,8 @@ ablation:                       # rows of the table; each trained like the run's
     - {name: paper, config: fusion_paper.yaml}           # docs/method.md exactly
     - {name: gate, config: fusion_gate.yaml}             # standstill gate alone (2 steps)
     - {name: g1_leader, config: fusion_g1_leader.yaml}   # gate (1 step) + leader: the default without map
+    - {name: session10, config: fusion_session10.yaml}   # sharp turns, balance 0.25, fitted on the training split
+    - {name: no_modes, config: fusion_no_modes.yaml}     # the default without the baseline's other modes
     - {name: extended, config: fusion.yaml}              # the default: the run's own fusion step, reused
   noisy_families: [highway_noisy, urban_grid_noisy]      # evaluation seeds only, 0.2 m history noise
 quick:                          # trajfuse run --quick: a first look; the ablation runs with these sizes too

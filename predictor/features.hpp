@@ -53,7 +53,7 @@ struct SharpTurnConfig {
 inline constexpr int kMaxBaselineModes = 64;  // modes a prediction may have for this
 struct BaselineModesConfig {
   bool enabled = false;
-  int count = 4;  // alternatives to C_0, 1..kMaxBaselineAlternatives
+  int count = 3;  // alternatives to C_0, 1..kMaxBaselineAlternatives
 };
 
 // The names of the extra candidates, in their order (checkpoint

@@ -47,7 +47,8 @@ def test_shipped_ablation_config_is_read():
     # simulating, so only the exit-2 paths run the command here.
     with open(os.path.join(CFG, "run_ablation.yaml")) as f:
         text = f.read()
-    for name in ("fusion_paper.yaml", "fusion_gate.yaml", "fusion_g1_leader.yaml", "fusion.yaml"):
+    for name in ("fusion_paper.yaml", "fusion_gate.yaml", "fusion_g1_leader.yaml", "fusion_session10.yaml",
+                 "fusion_no_modes.yaml", "fusion.yaml"):
         assert name in text
         assert os.path.exists(os.path.join(CFG, name))
 
