@@ -44,8 +44,9 @@ TEST(AblationConfig, AbsentIsOffAndLeavesTheConfigHashAlone) {
 TEST(AblationConfig, ShippedConfigReadsAndEveryBadKeyNamesFileLineAndKey) {
   const StudyConfig c = load_study_config(source_dir() + "/configs/run_ablation.yaml");
   ASSERT_TRUE(c.ablation.enabled);
-  ASSERT_EQ(c.ablation.variants.size(), 4u);
+  ASSERT_EQ(c.ablation.variants.size(), 6u);
   EXPECT_EQ(c.ablation.variants[0].name, "paper");
+  EXPECT_EQ(c.ablation.variants[5].name, "extended");
   EXPECT_EQ(c.ablation.noisy_families, (std::vector<std::string>{"highway_noisy", "urban_grid_noisy"}));
   EXPECT_NO_THROW(check_ablation_variants(c));  // every shipped variant file reads
 
@@ -82,17 +83,18 @@ TEST(AblationConfig, ABadVariantFileNamesItsFileLineKeyAndTheVariant) {
 TEST(AblationSteps, TheRunsOwnFusionConfigIsReusedAndNoisyFamiliesArePredictedOnce) {
   const StudyConfig c = load_study_config(source_dir() + "/configs/run_ablation.yaml");
   const auto files = ablation_files(c, "/o");
-  ASSERT_EQ(files.size(), 4u);
+  ASSERT_EQ(files.size(), 6u);
   EXPECT_FALSE(files[0].reuses_run);
   EXPECT_EQ(files[0].model, "/o/ablation/paper.fusion.json");
-  EXPECT_TRUE(files[3].reuses_run);  // fusion.yaml is the run's fusion.config
-  EXPECT_EQ(files[3].model, "/o/models/fusion.json");
-  EXPECT_EQ(files[3].evaluation, "/o/evaluation/fused");
-  EXPECT_EQ(files[3].evaluation_noisy, "/o/ablation/extended.eval_noisy");
+  for (int i = 1; i < 5; ++i) EXPECT_FALSE(files[i].reuses_run) << i;
+  EXPECT_TRUE(files[5].reuses_run);  // fusion.yaml is the run's fusion.config
+  EXPECT_EQ(files[5].model, "/o/models/fusion.json");
+  EXPECT_EQ(files[5].evaluation, "/o/evaluation/fused");
+  EXPECT_EQ(files[5].evaluation_noisy, "/o/ablation/extended.eval_noisy");
   std::vector<StudyStep> steps;
   append_ablation_steps(c, "/o", steps);
-  // predict-noisy; 3 trained variants x 5 steps; the reused one: fuse-noisy + evaluate-noisy.
-  ASSERT_EQ(steps.size(), 1u + 15u + 2u);
+  // predict-noisy; 5 trained variants x 5 steps; the reused one: fuse-noisy + evaluate-noisy.
+  ASSERT_EQ(steps.size(), 1u + 25u + 2u);
   auto has = [](const StudyStep& s, const std::vector<std::string>& seq) {
     return std::search(s.args.begin(), s.args.end(), seq.begin(), seq.end()) != s.args.end();
   };
@@ -104,8 +106,8 @@ TEST(AblationSteps, TheRunsOwnFusionConfigIsReusedAndNoisyFamiliesArePredictedOn
   EXPECT_TRUE(has(steps[3], {"--out", "/o/ablation/paper.eval"}));
   EXPECT_EQ(steps[3].outputs, (std::vector<std::string>{"/o/ablation/paper.eval/timing.json"}));
   EXPECT_TRUE(has(steps[4], {"--baseline", "/o/ablation/baseline_eval_noisy.jsonl"}));
-  EXPECT_EQ(steps[16].name, "ablation-extended-fuse-noisy");
-  EXPECT_TRUE(has(steps[16], {"--model", "/o/models/fusion.json"}));
+  EXPECT_EQ(steps[26].name, "ablation-extended-fuse-noisy");
+  EXPECT_TRUE(has(steps[26], {"--model", "/o/models/fusion.json"}));
   // --quick's (and fusion.epochs') epochs reach every variant.
   StudyConfig q = c.quick_variant();
   steps.clear();
@@ -115,7 +117,7 @@ TEST(AblationSteps, TheRunsOwnFusionConfigIsReusedAndNoisyFamiliesArePredictedOn
   q.ablation.noisy_families.clear();
   steps.clear();
   append_ablation_steps(q, "/o", steps);
-  EXPECT_EQ(steps.size(), 9u);
+  EXPECT_EQ(steps.size(), 15u);
 }
 
 TEST(AblationReport, CellsAreTableOneOfEachEvaluationAndMissingOnesAreNA) {
