@@ -306,8 +306,9 @@ void add_ablation_section(const StudyConfig& c, const std::string& out_dir, Stud
   using K = Block::Kind;
   b.push_back(make_block(K::kHeading, "## Ablation: fusion variants per regime"));
   b.push_back(make_block(K::kParagraph,
-      "Each variant's fusion YAML trained like the run's fusion step (training split, the frozen baseline, "
-      "checkpoint chosen on the held-out split); cells: relative ADE improvement of the fused output over C_0, "
+      "Each variant's fusion YAML trained like the run's fusion step (training and held-out splits, the frozen "
+      "baseline; the checkpoint chosen on the held-out split, or on the part of it that the variant's "
+      "extended.heldout_fit does not train on); cells: relative ADE improvement of the fused output over C_0, "
       "% [seeded bootstrap 95 % interval of the evaluation config], from each variant's `trajfuse evaluate`. "
       "Numbers: ablation/ablation.json."));
   for (const auto& t : tables) {
