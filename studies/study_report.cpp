@@ -277,7 +277,8 @@ void add_transfer_section(const StudyConfig& c, const std::string& out_dir, Stud
   b.push_back(make_block(K::kHeading, "## Applicability across predictors (paper Table 2)"));
   b.push_back(make_block(K::kParagraph,
       "Each frozen predictor fused with the EKF candidates by fusion models trained with seeds " +
-      join_seeds(c.transfer.seeds) + " on the run's training split (checkpoint chosen on the held-out one); "
+      join_seeds(c.transfer.seeds) + " like the run's fusion step (the training split, and the part of the "
+      "held-out split that the fusion config's extended.heldout_fit trains on; the checkpoint chosen on the rest); "
       "reduction = 1 - fused / predictor on the evaluation seeds, mean +- sample std over the seeds. "
       "minADE_k rows fuse every mode of the predictor (K-mode fusion), or as the row's mode policy says "
       "(docs/fusion.md \"Mode policies\"). Per seed: transfer/transfer.json."));
